@@ -1,0 +1,1 @@
+"""Graph and scenario files: loading, validation, Laplacian, topology generators."""
