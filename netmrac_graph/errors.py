@@ -52,6 +52,9 @@ def run_cli(main: Callable[[], int | None]) -> None:
     except NetmracError as exc:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(exc.exit_code)
+    except BrokenPipeError:          # e.g. `simulate.py --json | head`
+        sys.stderr.close()
+        sys.exit(0)
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
         sys.exit(130)

@@ -1,0 +1,7 @@
+name: star-3
+description: 'Star-like: leader 0.5, ring neighbours i-1, i+1 share 0.5'
+agents: 3
+weights:
+  1: {leader: 0.5, 2: 0.25, 3: 0.25}
+  2: {leader: 0.5, 1: 0.25, 3: 0.25}
+  3: {leader: 0.5, 1: 0.25, 2: 0.25}

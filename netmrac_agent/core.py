@@ -1,0 +1,112 @@
+"""One follower as its ROS node runs it: hear round-k values, advance one round, report.
+
+The node is a thin shell around :class:`AgentCore`; the in-process network simulation uses the
+same :class:`~netmrac_agent.dynamics.FollowerSet` and coupling functions for all agents.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Mapping
+
+import numpy as np
+
+from .coupling import neighbour_reference, out_neighbour_term
+from .dynamics import ControllerParams, FollowerParams, FollowerSet
+
+
+def controller_params(scenario) -> ControllerParams:
+    """The controller design of a scenario (shared by every agent)."""
+    t = scenario.tuner
+    return ControllerParams(scenario.filter_poles, scenario.filter_input, t.kind, t.gamma,
+                            t.beta, t.mu, scenario.error_form, scenario.norm_scope,
+                            scenario.bias)
+
+
+def follower_params(spec) -> FollowerParams:
+    """What the simulator knows of agent ``spec`` (a :class:`~netmrac_graph.scenario.AgentSpec`)."""
+    return FollowerParams(spec.plant, spec.x0, spec.input_disturbance, spec.output_disturbance,
+                          spec.theta0, spec.kp_sign)
+
+
+def sample_names(p: int, has_xi: bool) -> list[str]:
+    """Field names of an agent's state sample (the ``/agent_<i>/state`` layout)."""
+    names = ["y", "e", "u", "g"] + [f"theta_{k}" for k in range(p)]
+    return names + ([f"xi_{k}" for k in range(p)] if has_xi else [])
+
+
+@dataclass
+class AgentSample:
+    """Agent i at the start of a round: output, consensus error, input, adaptation error, gains."""
+
+    y: float
+    e: float
+    u: float
+    g: float
+    theta: np.ndarray
+    xi: np.ndarray | None
+
+    def values(self) -> list[float]:
+        vals = [self.y, self.e, self.u, self.g, *self.theta.tolist()]
+        return vals + (self.xi.tolist() if self.xi is not None else [])
+
+
+class AgentCore:
+    """Plant, filters and tuner of agent ``agent_id`` of ``scenario``, advanced round by round."""
+
+    def __init__(self, scenario, agent_id: int):
+        g = scenario.graph
+        self.id = agent_id
+        self.timing = scenario.timing
+        self.set = FollowerSet([follower_params(scenario.agent(agent_id))],
+                               controller_params(scenario))
+        adjacency = g.adjacency
+        self.weights = adjacency[agent_id - 1]            # w_ij over all j (Eq. 3)
+        self.weights_into = adjacency[:, agent_id - 1]    # w_ki over all k (L_m^T e)
+        self.leader_weight = g.leader_weight(agent_id)
+        self.in_neighbours = g.in_neighbours(agent_id)
+        self.out_neighbours = g.out_neighbours(agent_id) if scenario.error_form == "laplacian" \
+            else []
+        self.m = g.m
+        self.q = self.set.q0.copy()
+        self.round = 0
+
+    @property
+    def hears_leader(self) -> bool:
+        return self.leader_weight > 0
+
+    def output(self) -> float:
+        """y_i at the current round (Eq. 1)."""
+        return float(self.set.outputs(self.q)[0])
+
+    def _vector(self, values: Mapping[int, float]) -> np.ndarray:
+        y = np.zeros(self.m)
+        for j, v in values.items():
+            y[j - 1] = v
+        return y
+
+    def error(self, y_neighbours: Mapping[int, float], y_leader: float) -> float:
+        """e_i at the current round from the in-neighbours' outputs (Eq. 3)."""
+        ref = neighbour_reference(self.weights, self._vector(y_neighbours), self.leader_weight,
+                                  y_leader)
+        return self.output() - float(ref)
+
+    def step(self, r: float, y_neighbours: Mapping[int, float], y_leader: float,
+             e_out: Mapping[int, float] | None = None) -> AgentSample:
+        """Take round k's held inputs, return the round-k sample and advance to round k + 1.
+
+        ``y_neighbours`` maps each in-neighbour j to y_j(t_k); ``e_out`` maps each out-neighbour
+        k to e_k(t_k) (needed only with the Laplacian error form, Eq. 22).
+        """
+        ref = float(neighbour_reference(self.weights, self._vector(y_neighbours),
+                                        self.leader_weight, y_leader))
+        out = float(out_neighbour_term(self.weights_into, self._vector(e_out or {})))
+        c = self.set.round_constants(r, np.array([ref]), np.array([out]))
+        sig = self.set.signals(self.q[None, :], c[None, :])
+        y = float(sig["y"][0, 0])
+        e = y - ref
+        g = e - out if self.set.ctrl.error_form == "laplacian" else e
+        sample = AgentSample(y, e, float(sig["u"][0, 0]), g, sig["theta"][0, 0].copy(),
+                             None if sig["xi"] is None else sig["xi"][0, 0].copy())
+        self.q = self.set.advance(self.q, c, self.timing.dt, self.timing.substeps)
+        self.round += 1
+        return sample

@@ -1,0 +1,48 @@
+"""The leader's known stable reference model W_ell(s) (Eq. 2), integrated with RK4.
+
+For a linear model the four RK4 stages collapse into x_{k+1} = M x_k + G0 r(t) + G1 r(t + h/2)
++ G2 r(t + h): exactly the classical RK4 step, evaluated with three small products.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from netmrac_agent.plant import TransferFunction, controllable_canonical
+
+from .reference import Reference
+
+
+class LeaderModel:
+    """State of W_ell(s) driven by r(t); ``output()`` is y_ell = k_ell C_ell x_ell."""
+
+    def __init__(self, tf: TransferFunction, reference: Reference, dt: float, x0=None):
+        self.tf, self.reference, self.dt = tf, reference, dt
+        A, B, self.C = controllable_canonical(tf)
+        hA = dt * A
+        n = A.shape[0]
+        eye = np.eye(n)
+        # RK4 on x' = A x + B r: k1 = A x + B r0, k2 = A(x + h/2 k1) + B r_half, ...
+        self.M = eye + hA + hA @ hA / 2 + hA @ hA @ hA / 6 + hA @ hA @ hA @ hA / 24
+        hB = dt * B
+        self.G0 = (eye / 6 + hA / 6 + hA @ hA / 12 + hA @ hA @ hA / 24) @ hB
+        self.G1 = (2 * eye / 3 + hA / 3 + hA @ hA / 12) @ hB
+        self.G2 = hB / 6
+        self.x = np.zeros(n) if x0 is None else np.asarray(x0, dtype=float).copy()
+        self.t = 0.0
+        self.step_index = 0
+
+    def output(self) -> float:
+        return float(self.C @ self.x)
+
+    def advance(self, steps: int) -> None:
+        """Advance ``steps`` RK4 steps of size dt, evaluating r at the stage times."""
+        k0 = self.step_index
+        times = (k0 + np.arange(steps + 1)) * self.dt
+        r_nodes = self.reference(times)
+        r_half = self.reference(times[:-1] + 0.5 * self.dt)
+        x = self.x
+        for k in range(steps):
+            x = self.M @ x + self.G0 * r_nodes[k] + self.G1 * r_half[k] + self.G2 * r_nodes[k + 1]
+        self.x = x
+        self.step_index = k0 + steps
+        self.t = self.step_index * self.dt

@@ -1,0 +1,95 @@
+"""The whole network in one process: the fine reference every distributed run is checked against.
+
+Each round of length Delta every agent holds r, y_l and its neighbours' outputs at t_k (what a
+node that hears them every Delta knows) and advances with RK4 of step dt; with Delta = dt this
+is the fine reference. The equations are those of :mod:`netmrac_agent.dynamics`, compiled for
+all m agents at once; the leader is :class:`netmrac_leader.model.LeaderModel`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from netmrac_agent.core import controller_params, follower_params
+from netmrac_agent.coupling import neighbour_reference, out_neighbour_term
+from netmrac_agent.dynamics import FollowerSet
+from netmrac_graph.errors import RunError
+from netmrac_leader.model import LeaderModel
+
+from .trajectory import Trajectory
+
+DIVERGENCE_BOUND = 1e8   # |state| beyond this (or NaN/inf) ends the run as diverged
+
+
+def leader_outputs(scenario) -> tuple[np.ndarray, np.ndarray]:
+    """r(t_k) and y_l(t_k) for every round k = 0..K (the leader depends on nobody)."""
+    tm = scenario.timing
+    leader = LeaderModel(scenario.leader, scenario.reference, tm.dt)
+    y = np.empty(tm.rounds + 1)
+    for k in range(tm.rounds + 1):
+        y[k] = leader.output()
+        if k < tm.rounds:
+            leader.advance(tm.substeps)
+    t = np.arange(tm.rounds + 1) * tm.delta
+    return scenario.reference(t), y
+
+
+def run_metadata(scenario, mode: str) -> dict:
+    tm = scenario.timing
+    return {"scenario": scenario.name, "graph": scenario.graph.name, "mode": mode,
+            "m": scenario.m, "dt": tm.dt, "delta": tm.delta, "duration": tm.duration,
+            "rounds": tm.rounds, "tuner": scenario.tuner.kind, "gamma": scenario.tuner.gamma,
+            "beta": scenario.tuner.beta, "mu": scenario.tuner.mu,
+            "error_form": scenario.error_form, "normalisation": scenario.norm_scope,
+            "bias": scenario.bias, "filter_input": scenario.filter_input}
+
+
+def simulate(scenario) -> Trajectory:
+    """Simulate ``scenario`` in process; raise RunError naming agent and time on divergence."""
+    tm = scenario.timing
+    fs = FollowerSet([follower_params(a) for a in scenario.agents], controller_params(scenario))
+    W = scenario.graph.adjacency
+    a_l = scenario.graph.leader_weights
+    W_into = W.T
+    laplacian = scenario.error_form == "laplacian"
+    r, y_l = leader_outputs(scenario)
+    K = tm.rounds
+    Q = np.empty((K + 1, fs.nq))
+    C = np.empty((K + 1, fs.K_dense.shape[0]))
+    q = fs.q0.copy()
+    zeros = np.zeros(fs.count)
+    for k in range(K + 1):
+        y = fs.outputs(q)
+        ref = neighbour_reference(W, y, a_l, y_l[k])
+        out = out_neighbour_term(W_into, y - ref) if laplacian else zeros
+        c = fs.round_constants(r[k], ref, out)
+        Q[k] = q
+        C[k] = c
+        if not np.abs(q).max() < DIVERGENCE_BOUND:
+            _diverged(scenario, fs, Q[: k + 1])
+        if k < K:
+            q = fs.advance(q, c, tm.dt, tm.substeps)
+    return _trajectory(scenario, fs, Q, C, r, y_l, "inprocess")
+
+
+def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:
+    bad_round = int(np.argmax(~(np.abs(Q) < DIVERGENCE_BOUND).all(axis=1)))
+    bad_cols = np.flatnonzero(~(np.abs(Q[bad_round]) < DIVERGENCE_BOUND))
+    col = int(bad_cols[0])
+    agent = (col // fs.local_size if col < fs.ns else ((col - fs.ns) % fs.np) // fs.p) + 1
+    t = bad_round * scenario.timing.delta
+    raise RunError(f"{scenario.source}: the run diverged: agent {agent} has a non-finite or "
+                   f"huge state (> {DIVERGENCE_BOUND:g}) at t = {t:.4g} s; lower tuner.gamma / "
+                   "tuner.beta or timing.dt")
+
+
+def _trajectory(scenario, fs, Q, C, r, y_l, mode) -> Trajectory:
+    tm = scenario.timing
+    sig = fs.signals(Q, C)
+    y = sig["y"]
+    e = y - neighbour_reference(scenario.graph.adjacency, y.T, scenario.graph.leader_weights[:, None],
+                                y_l[None, :]).T
+    extra = {"xi": sig["xi"]} if sig["xi"] is not None else {}
+    t = np.arange(tm.rounds + 1) * tm.delta
+    return Trajectory(t, r, y_l, y, e, sig["u"], sig["theta"],
+                      tuple(a.id for a in scenario.agents), scenario.graph.layers,
+                      run_metadata(scenario, mode), extra)

@@ -1,0 +1,47 @@
+"""L2 and L-infinity norms of error signals, per agent and for the network (Section 5).
+
+``l2`` = sqrt(integral |f|^2 dt) (trapezoidal rule on the samples), ``linf`` = sup |f|, and
+``l2_sampled`` = sqrt(sum_k |f(t_k)|^2) over samples every 0.01 s -- the paper's convention
+(MATLAB ``norm`` of the sampled error), about 10x the continuous L2.
+The network signal is the Euclidean norm of the stacked error vector at each instant.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+PAPER_SAMPLE_PERIOD = 0.01   # s
+
+
+def _paper_samples(t: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """f at t = 0, 0.01, 0.02, ... (exact samples when the grid contains them, else linear)."""
+    if t.size < 2:
+        return f
+    step = (t[-1] - t[0]) / (t.size - 1)
+    stride = PAPER_SAMPLE_PERIOD / step
+    if abs(stride - round(stride)) < 1e-6 and round(stride) >= 1:
+        return f[:: int(round(stride))]
+    grid = np.arange(t[0], t[-1] + 1e-12, PAPER_SAMPLE_PERIOD)
+    return np.stack([np.interp(grid, t, col) for col in np.atleast_2d(f.T)], axis=-1) \
+        if f.ndim > 1 else np.interp(grid, t, f)
+
+
+def norms(t: np.ndarray, f: np.ndarray) -> dict[str, float]:
+    """The three norms of a scalar signal f(t) sampled at t."""
+    f = np.asarray(f, dtype=float)
+    sq = f * f
+    l2 = float(np.sqrt(np.trapezoid(sq, t))) if t.size > 1 else 0.0
+    return {"l2": l2, "linf": float(np.max(np.abs(f))) if f.size else 0.0,
+            "l2_sampled": float(np.sqrt(np.sum(_paper_samples(t, f) ** 2)))}
+
+
+def error_norms(t: np.ndarray, errors: np.ndarray, agent_ids) -> dict:
+    """{"network": norms of |e(t)|_2, "agents": {id: norms of e_i}} for errors (K, m)."""
+    return {"network": norms(t, np.linalg.norm(errors, axis=1)),
+            "agents": {str(i): norms(t, errors[:, k]) for k, i in enumerate(agent_ids)}}
+
+
+def trajectory_norms(traj) -> dict:
+    """Norms of the consensus error e_i (top level) and of the tracking error y_i - y_l."""
+    result = error_norms(traj.t, traj.e, traj.agent_ids)
+    result["tracking"] = error_norms(traj.t, traj.tracking, traj.agent_ids)
+    return result
