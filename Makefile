@@ -13,7 +13,7 @@ $(STAMP): pyproject.toml requirements.lock
 	@command -v $(PYTHON) >/dev/null 2>&1 || { echo "make: $(PYTHON) not found; set PYTHON=/path/to/python3.11"; exit 2; }
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -c requirements.lock -e '.[ros,test]'
+	$(PY) -m pip install -q -c requirements.lock -e '.[ros,test]' --config-settings editable_mode=compat
 	touch $(STAMP)
 
 run: $(STAMP)

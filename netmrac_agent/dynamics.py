@@ -152,11 +152,13 @@ class FollowerSet:
     # -- per round -------------------------------------------------------------------------
     def round_constants(self, r: float, ref: np.ndarray, out: np.ndarray | None = None):
         """The constant term c(h) of ``K q + c`` for one round of held inputs."""
-        h = np.empty(1 + 2 * self.count)
-        h[0] = r
-        h[1:1 + self.count] = ref
-        h[1 + self.count:] = 0.0 if out is None else out
-        return self.c0 + self.Kh @ h
+        if out is None:
+            out = np.zeros(self.count)
+        return self.c0 + self.Kh @ np.concatenate(((r,), ref, out))
+
+    def round_constants_bulk(self, r: np.ndarray, ref: np.ndarray, out: np.ndarray):
+        """``round_constants`` for K rounds at once: r (K,), ref and out (K x count)."""
+        return self.c0 + np.column_stack((r, ref, out)) @ self.Kh.T
 
     def outputs(self, q: np.ndarray) -> np.ndarray:
         """y_i = C_i x_i + v_y for every agent of the set (Eq. 1)."""

@@ -34,15 +34,29 @@ class LeaderModel:
     def output(self) -> float:
         return float(self.C @ self.x)
 
-    def advance(self, steps: int) -> None:
-        """Advance ``steps`` RK4 steps of size dt, evaluating r at the stage times."""
-        k0 = self.step_index
-        times = (k0 + np.arange(steps + 1)) * self.dt
-        r_nodes = self.reference(times)
+    def _forcing(self, steps: int) -> np.ndarray:
+        """G0 r(t) + G1 r(t + h/2) + G2 r(t + h) for the next ``steps`` steps (steps x n)."""
+        times = (self.step_index + np.arange(steps + 1)) * self.dt
+        r = self.reference(times)
         r_half = self.reference(times[:-1] + 0.5 * self.dt)
-        x = self.x
+        return (np.outer(r[:-1], self.G0) + np.outer(r_half, self.G1)
+                + np.outer(r[1:], self.G2))
+
+    def advance(self, steps: int, *, record_every: int = 0) -> np.ndarray | None:
+        """Advance ``steps`` RK4 steps of size dt (r evaluated at the stage times).
+
+        With ``record_every = k`` returns y_l before the run and after every k steps.
+        """
+        forcing = self._forcing(steps)
+        x, M, C = self.x, self.M, self.C
+        record = [] if record_every else None
         for k in range(steps):
-            x = self.M @ x + self.G0 * r_nodes[k] + self.G1 * r_half[k] + self.G2 * r_nodes[k + 1]
+            if record_every and k % record_every == 0:
+                record.append(C @ x)
+            x = M @ x + forcing[k]
+        if record_every:
+            record.append(C @ x)
         self.x = x
-        self.step_index = k0 + steps
+        self.step_index += steps
         self.t = self.step_index * self.dt
+        return None if record is None else np.array(record)

@@ -18,17 +18,14 @@ from netmrac_leader.model import LeaderModel
 from .trajectory import Trajectory
 
 DIVERGENCE_BOUND = 1e8   # |state| beyond this (or NaN/inf) ends the run as diverged
+CHECK_EVERY = 50         # rounds between divergence checks (a diverged state stays non-finite)
 
 
 def leader_outputs(scenario) -> tuple[np.ndarray, np.ndarray]:
     """r(t_k) and y_l(t_k) for every round k = 0..K (the leader depends on nobody)."""
     tm = scenario.timing
     leader = LeaderModel(scenario.leader, scenario.reference, tm.dt)
-    y = np.empty(tm.rounds + 1)
-    for k in range(tm.rounds + 1):
-        y[k] = leader.output()
-        if k < tm.rounds:
-            leader.advance(tm.substeps)
+    y = leader.advance(tm.rounds * tm.substeps, record_every=tm.substeps)
     t = np.arange(tm.rounds + 1) * tm.delta
     return scenario.reference(t), y
 
@@ -54,20 +51,25 @@ def simulate(scenario) -> Trajectory:
     r, y_l = leader_outputs(scenario)
     K = tm.rounds
     Q = np.empty((K + 1, fs.nq))
-    C = np.empty((K + 1, fs.K_dense.shape[0]))
     q = fs.q0.copy()
     zeros = np.zeros(fs.count)
     for k in range(K + 1):
+        Q[k] = q
+        if k % CHECK_EVERY == 0 and not np.abs(q).max() < DIVERGENCE_BOUND:
+            _diverged(scenario, fs, Q[: k + 1])
+        if k == K:
+            break
         y = fs.outputs(q)
         ref = neighbour_reference(W, y, a_l, y_l[k])
         out = out_neighbour_term(W_into, y - ref) if laplacian else zeros
-        c = fs.round_constants(r[k], ref, out)
-        Q[k] = q
-        C[k] = c
-        if not np.abs(q).max() < DIVERGENCE_BOUND:
-            _diverged(scenario, fs, Q[: k + 1])
-        if k < K:
-            q = fs.advance(q, c, tm.dt, tm.substeps)
+        q = fs.advance(q, fs.round_constants(r[k], ref, out), tm.dt, tm.substeps)
+    if not np.abs(Q).max() < DIVERGENCE_BOUND:
+        _diverged(scenario, fs, Q)
+    # the round constants again, in bulk, for the recorded signals
+    Y = Q @ fs.Cy.T + fs.cy
+    REF = neighbour_reference(W, Y.T, a_l[:, None], y_l[None, :]).T
+    OUT = out_neighbour_term(W_into, (Y - REF).T).T if laplacian else np.zeros_like(Y)
+    C = fs.round_constants_bulk(r, REF, OUT)
     return _trajectory(scenario, fs, Q, C, r, y_l, "inprocess")
 
 
