@@ -51,24 +51,27 @@ class AgentSample:
 
 
 class AgentCore:
-    """Plant, filters and tuner of agent ``agent_id`` of ``scenario``, advanced round by round."""
+    """Plant, filters and tuner of one agent, advanced round by round from what it hears."""
 
-    def __init__(self, scenario, agent_id: int):
-        g = scenario.graph
-        self.id = agent_id
-        self.timing = scenario.timing
-        self.set = FollowerSet([follower_params(scenario.agent(agent_id))],
-                               controller_params(scenario))
-        adjacency = g.adjacency
-        self.weights = adjacency[agent_id - 1]            # w_ij over all j (Eq. 3)
-        self.weights_into = adjacency[:, agent_id - 1]    # w_ki over all k (L_m^T e)
-        self.leader_weight = g.leader_weight(agent_id)
-        self.in_neighbours = g.in_neighbours(agent_id)
-        self.out_neighbours = g.out_neighbours(agent_id) if scenario.error_form == "laplacian" \
-            else []
-        self.m = g.m
+    def __init__(self, config):
+        self.config = config
+        self.id = config.agent_id
+        self.m = config.m
+        self.set = FollowerSet([config.follower], config.ctrl)
+        self.weights = self._vector(config.in_weights)       # w_ij over all j (Eq. 3)
+        self.weights_into = self._vector(config.out_weights)  # w_ki over all k (L_m^T e)
+        self.leader_weight = config.leader_weight
+        self.in_neighbours = sorted(config.in_weights)
+        self.laplacian = config.ctrl.error_form == "laplacian"
+        self.out_neighbours = sorted(config.out_weights) if self.laplacian else []
         self.q = self.set.q0.copy()
         self.round = 0
+
+    @classmethod
+    def from_scenario(cls, scenario, agent_id: int) -> "AgentCore":
+        """The core a node of ``scenario`` builds, via the same ROS parameters it receives."""
+        from .params import agent_config, agent_parameters
+        return cls(agent_config(agent_parameters(scenario, agent_id)))
 
     @property
     def hears_leader(self) -> bool:
@@ -91,11 +94,12 @@ class AgentCore:
         return self.output() - float(ref)
 
     def step(self, r: float, y_neighbours: Mapping[int, float], y_leader: float,
-             e_out: Mapping[int, float] | None = None) -> AgentSample:
+             e_out: Mapping[int, float] | None = None, *, advance: bool = True) -> AgentSample:
         """Take round k's held inputs, return the round-k sample and advance to round k + 1.
 
         ``y_neighbours`` maps each in-neighbour j to y_j(t_k); ``e_out`` maps each out-neighbour
-        k to e_k(t_k) (needed only with the Laplacian error form, Eq. 22).
+        k to e_k(t_k) (needed only with the Laplacian error form, Eq. 22). With
+        ``advance=False`` only the sample is computed (the last round of a run).
         """
         ref = float(neighbour_reference(self.weights, self._vector(y_neighbours),
                                         self.leader_weight, y_leader))
@@ -104,9 +108,14 @@ class AgentCore:
         sig = self.set.signals(self.q[None, :], c[None, :])
         y = float(sig["y"][0, 0])
         e = y - ref
-        g = e - out if self.set.ctrl.error_form == "laplacian" else e
+        g = e - out if self.laplacian else e
         sample = AgentSample(y, e, float(sig["u"][0, 0]), g, sig["theta"][0, 0].copy(),
                              None if sig["xi"] is None else sig["xi"][0, 0].copy())
-        self.q = self.set.advance(self.q, c, self.timing.dt, self.timing.substeps)
-        self.round += 1
+        if advance:
+            self.q = self.set.advance(self.q, c, self.config.dt, self.config.substeps)
+            self.round += 1
         return sample
+
+    def finite(self) -> bool:
+        """False once the state has left the finite range (a diverging run)."""
+        return bool(np.abs(self.q).max() < 1e8)

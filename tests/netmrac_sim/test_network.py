@@ -145,7 +145,7 @@ def test_node_cores_reproduce_the_network(scenario_file, graph, kind, error):
                                     adaptation={"error": error},
                                     timing={"duration": 1.0}))
     traj = simulate(s)
-    cores = {i: AgentCore(s, i) for i in s.graph.agent_ids}
+    cores = {i: AgentCore.from_scenario(s, i) for i in s.graph.agent_ids}
     y_rows, theta_rows = [], []
     for k in range(s.timing.rounds + 1):
         y = {i: c.output() for i, c in cores.items()}

@@ -1,0 +1,259 @@
+"""``agent_<i>``: one follower as a ROS 2 node (a thin shell around :class:`AgentCore`).
+
+Start by hand: ``python -m netmrac_agent.node --agents 3 --ros-args --params-file FILE``
+(``--agents 1-10`` runs ten agent nodes in one process on a single-threaded executor).
+
+Sync mode: round k is taken when r(t_k), y_l(t_k) (first layer) and every in-neighbour's
+y_j(t_k) have arrived (plus the out-neighbours' e_k(t_k) with the Laplacian error form); the
+node then publishes its round-k state and its y_i(t_{k+1}). Nothing is skipped or reordered; a
+node that does not hear a neighbour for ``sync.timeout`` s fails naming it and the round.
+Realtime mode: a wall-clock timer at 1/Delta takes the latest value of each input (hold) and
+records how old it was (``age_<j>``) and how many deadlines were missed.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+
+from netmrac_graph.errors import ConfigError
+from netmrac_wire import (LEADER_R, LEADER_Y, READY, agent_e, agent_node, agent_state,
+                          agent_y)
+from netmrac_wire.codec import SampleCodec, SampleDecoder, stamp_ns
+from netmrac_wire.node_tools import (NodeFailure, matched, missing_matches, parameters_of,
+                                     run_nodes, wait_acked)
+from netmrac_wire.qos import data_qos, latched_qos
+
+from .core import AgentCore, sample_names
+from .params import agent_config
+
+START_TIMEOUT = 60.0   # s to get every publisher/subscription matched
+
+
+class AgentNode(Node):
+    """One follower: subscribes to r, y_l (first layer) and its in-neighbours' y only."""
+
+    def __init__(self, agent_id: int):
+        super().__init__(agent_node(agent_id), automatically_declare_parameters_from_overrides=True)
+        params = parameters_of(self)
+        cfg = agent_config(params, f"ros-params of {self.get_name()}")
+        if cfg.agent_id != agent_id:
+            raise ConfigError(f"ros-params of {self.get_name()}", "agent_id",
+                              f"is {cfg.agent_id}", f"{agent_id} (the node's own id)")
+        self.cfg, self.core = cfg, AgentCore(cfg)
+        self.delta_ns = int(round(cfg.delta * 1e9))
+        self.rounds = cfg.rounds
+        self.realtime = cfg.mode == "realtime"
+        self.finished = False
+        qos = data_qos(cfg.window)
+        name = self.get_name()
+        p = self.core.set.p
+        fields = sample_names(p, self.core.set.has_xi)
+        if self.realtime:
+            fields += [f"age_{j}" for j in self._sources()] + ["missed"]
+        self.codec_y = SampleCodec(name, ["y"])
+        self.codec_e = SampleCodec(name, ["e"])
+        self.codec_state = SampleCodec(name, fields)
+        # publishers and how many subscribers each must have before time starts
+        listeners = [k for k, w in cfg.out_weights.items() if w > 0]
+        self.pub_y = self.create_publisher(JointState, agent_y(agent_id), qos)
+        self.pub_state = self.create_publisher(JointState, agent_state(agent_id), qos)
+        self.expected = [(self.pub_y, len(listeners) + 1), (self.pub_state, 1)]
+        self.pub_e = None
+        if self.core.laplacian:
+            self.pub_e = self.create_publisher(JointState, agent_e(agent_id), qos)
+            self.expected.append((self.pub_e, len(cfg.in_weights) + 1))
+        self.pub_ready = self.create_publisher(String, READY, latched_qos())
+        # subscriptions: exactly what the control law needs
+        self.decoders = {}
+        self.subs = [self._subscribe(LEADER_R, "r", qos)]
+        if self.core.hears_leader:
+            self.subs.append(self._subscribe(LEADER_Y, "yl", qos))
+        for j in self.core.in_neighbours:
+            self.subs.append(self._subscribe(agent_y(j), j, qos))
+        for k in self.core.out_neighbours:
+            self.subs.append(self._subscribe(agent_e(k), ("e", k), qos))
+        self.inbox: dict[int, dict] = {}
+        self.latest: dict = {}
+        self.e_sent = -1
+        self.started = False
+        self.created = time.monotonic()
+        self.last_progress = time.monotonic()
+        self.missed = 0
+        self.t0_wall = None
+        self.match_timer = self.create_timer(0.02, self._check_matched)
+        self.watchdog = self.create_timer(0.5, self._watch)
+        self.tick_timer = None
+
+    def _sources(self):
+        return ["r"] + (["leader"] if self.core.hears_leader else []) + \
+            [str(j) for j in self.core.in_neighbours]
+
+    def _subscribe(self, topic, key, qos):
+        decoder = SampleDecoder()
+        self.decoders[key] = decoder
+        return self.create_subscription(JointState, topic,
+                                        lambda data, key=key: self._on_input(key, data), qos,
+                                        raw=True)
+
+    # -- start-up -------------------------------------------------------------------------
+    def _check_matched(self):
+        if self.started:
+            return
+        if not matched(self.expected, self.subs):
+            if time.monotonic() - self.created > START_TIMEOUT:
+                raise NodeFailure(f"{self.get_name()}: not matched within {START_TIMEOUT:.0f} s: "
+                                  + ", ".join(missing_matches(self.expected, self.subs)))
+            return
+        self.started = True
+        self.match_timer.cancel()
+        self.pub_ready.publish(String(data=self.get_name()))
+        if not self.realtime:
+            self.pub_y.publish(self.codec_y.encode(0, [self.core.output()]))
+        print(f"READY {self.get_name()}", flush=True)
+        self.last_progress = time.monotonic()
+
+    # -- inputs ---------------------------------------------------------------------------
+    def _on_input(self, key, data):
+        k = (stamp_ns(data) + self.delta_ns // 2) // self.delta_ns
+        value = self.decoders[key].value(data)
+        if self.realtime:
+            self.latest[key] = (k, value)
+            if key == "r" and self.tick_timer is None:
+                self._start_realtime()
+            return
+        if k < self.core.round:
+            return            # a duplicate of a round already taken (cannot happen with DDS)
+        self.inbox.setdefault(k, {})[key] = value
+        self._advance_sync()
+
+    def _needed(self, box) -> bool:
+        return "r" in box and (not self.core.hears_leader or "yl" in box) and all(
+            j in box for j in self.core.in_neighbours)
+
+    def _advance_sync(self):
+        while not self.finished:
+            k = self.core.round
+            box = self.inbox.get(k)
+            if box is None or not self._needed(box):
+                return
+            y_nb = {j: box[j] for j in self.core.in_neighbours}
+            y_l = box.get("yl", 0.0)
+            if self.pub_e is not None:
+                if self.e_sent < k:
+                    e = self.core.error(y_nb, y_l)
+                    self.pub_e.publish(self.codec_e.encode(k * self.delta_ns, [e]))
+                    self.e_sent = k
+                if not all(("e", j) in box for j in self.core.out_neighbours):
+                    return
+            e_out = {j: box[("e", j)] for j in self.core.out_neighbours}
+            last = k >= self.rounds
+            sample = self.core.step(box["r"], y_nb, y_l, e_out, advance=not last)
+            del self.inbox[k]
+            stamp = k * self.delta_ns
+            self.pub_state.publish(self.codec_state.encode(stamp, sample.values()))
+            self.last_progress = time.monotonic()
+            if last:
+                self.finished = True
+                return
+            self._check_finite(k + 1)
+            self.pub_y.publish(self.codec_y.encode(stamp + self.delta_ns, [self.core.output()]))
+
+    def _check_finite(self, k):
+        if not self.core.finite():
+            raise NodeFailure(f"{self.get_name()}: diverged (non-finite or > 1e8 state) at "
+                              f"t = {k * self.cfg.delta:.4g} s (round {k}); lower tuner.gamma "
+                              "or timing.dt")
+
+    # -- realtime -------------------------------------------------------------------------
+    def _start_realtime(self):
+        self.t0_wall = time.monotonic()
+        self.tick_timer = self.create_timer(self.cfg.delta, self._tick)
+        self._tick()
+
+    def _tick(self):
+        if self.finished:
+            return
+        k = self.core.round
+        deadline = self.t0_wall + (k + 1) * self.cfg.delta
+        ages, vals = [], {}
+        for key in ["r"] + (["yl"] if self.core.hears_leader else []) + self.core.in_neighbours:
+            kk, v = self.latest.get(key, (0, 0.0))
+            vals[key] = v
+            ages.append((k - kk) * self.cfg.delta)
+        y_nb = {j: vals[j] for j in self.core.in_neighbours}
+        last = k >= self.rounds
+        y_l = vals.get("yl", 0.0)
+        e_out = {}
+        if self.pub_e is not None:
+            self.pub_e.publish(self.codec_e.encode(k * self.delta_ns,
+                                                   [self.core.error(y_nb, y_l)]))
+            e_out = {j: self.latest.get(("e", j), (0, 0.0))[1] for j in self.core.out_neighbours}
+        y_now = self.core.output()
+        self.pub_y.publish(self.codec_y.encode(k * self.delta_ns, [y_now]))
+        sample = self.core.step(vals["r"], y_nb, y_l, e_out, advance=not last)
+        if time.monotonic() > deadline:
+            self.missed += 1
+        self.pub_state.publish(self.codec_state.encode(k * self.delta_ns,
+                                                       sample.values() + ages + [self.missed]))
+        if last:
+            self.finished = True
+            print(f"{self.get_name()}: missed {self.missed} of {self.rounds + 1} deadlines",
+                  flush=True)
+            return
+        self._check_finite(k + 1)
+
+    # -- watchdog and shutdown ------------------------------------------------------------------
+    def _watch(self):
+        if not self.started or self.finished or self.realtime:
+            return
+        if time.monotonic() - self.last_progress > self.cfg.timeout:
+            k = self.core.round
+            box = self.inbox.get(k, {})
+            names = {"r": LEADER_R, "yl": LEADER_Y}
+            missing = [names.get(key, None) or (agent_y(key) if isinstance(key, int)
+                                                else agent_e(key[1]))
+                       for key in ["r"] + (["yl"] if self.core.hears_leader else [])
+                       + self.core.in_neighbours + [("e", j) for j in self.core.out_neighbours]
+                       if key not in box]
+            raise NodeFailure(f"{self.get_name()}: round {k}: nothing heard on "
+                              f"{', '.join(missing)} for {self.cfg.timeout:g} s")
+
+    def flush(self):
+        wait_acked([self.pub_y, self.pub_state] + ([self.pub_e] if self.pub_e else []))
+
+    def close(self):
+        pass
+
+
+def parse_ids(text: str) -> list[int]:
+    """'3' -> [3]; '1-4' -> [1, 2, 3, 4]; '1,3,5-6' -> [1, 3, 5, 6]."""
+    ids: list[int] = []
+    try:
+        for part in text.split(","):
+            lo, _, hi = part.partition("-")
+            ids += list(range(int(lo), int(hi or lo) + 1))
+    except ValueError:
+        raise ConfigError("--agents", "", f"is {text!r}", "ids like 3, 1-4 or 1,3,5-6") from None
+    if not ids or min(ids) < 1:
+        raise ConfigError("--agents", "", f"is {text!r}", "agent ids >= 1")
+    return ids
+
+
+def main(argv=None) -> None:
+    argv = sys.argv if argv is None else argv
+    from rclpy.utilities import remove_ros_args
+
+    parser = argparse.ArgumentParser(prog="netmrac agent", description=__doc__.splitlines()[0])
+    parser.add_argument("--agents", required=True, help="agent ids hosted by this process")
+    args = parser.parse_args(remove_ros_args(argv)[1:])
+    ids = parse_ids(args.agents)
+    run_nodes(lambda: [AgentNode(i) for i in ids], args=argv)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,32 @@
+"""ROS params files of a run (standard ``<node>: ros__parameters:`` layout), from scenario + graph."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from netmrac_agent.params import agent_parameters, without_empty_lists
+from netmrac_leader.params import leader_parameters
+from netmrac_wire import agent_node
+
+
+def _dump(sections: dict[str, dict]) -> str:
+    doc = {name: {"ros__parameters": params} for name, params in sections.items()}
+    return yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100)
+
+
+def write_params_files(scenario, params_dir: Path, *, mode: str, window: int, timeout: float,
+                       recorder: dict) -> dict[str, Path]:
+    """Write agents.yaml (one section per agent), leader.yaml and recorder.yaml."""
+    params_dir.mkdir(parents=True, exist_ok=True)
+    agents = {agent_node(i): without_empty_lists(
+        agent_parameters(scenario, i, mode=mode, window=window, timeout=timeout))
+        for i in scenario.graph.agent_ids}
+    ready = list(agents) + ["recorder"]
+    paths = {"agents": params_dir / "agents.yaml", "leader": params_dir / "leader.yaml",
+             "recorder": params_dir / "recorder.yaml"}
+    paths["agents"].write_text(_dump(agents))
+    paths["leader"].write_text(_dump({"leader": leader_parameters(
+        scenario, ready, mode=mode, window=window, timeout=timeout)}))
+    paths["recorder"].write_text(_dump({"recorder": recorder}))
+    return paths

@@ -1,0 +1,152 @@
+"""One distributed run: params files, domain, node processes, recorder, result.
+
+``launch()`` is what ``scripts/launch.py`` calls; it returns the exit code and prints the
+norms table of the recorded bag at the end.
+"""
+from __future__ import annotations
+
+import json
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from netmrac_graph.errors import ConfigError, RunError
+from netmrac_wire import agent_node, run_topics
+
+from .domains import reserve_domain
+from .environment import child_environment
+from .params_files import write_params_files
+from .supervisor import ChildSpec, Supervisor, cleanup_shm, install_signal_handlers, snapshot_shm
+
+READY_TIMEOUT = 60.0     # s for a node process to be matched (then one retry)
+MAX_PROCESSES = 30       # Fast DDS localhost discovery reaches ~32 participants per domain
+
+
+@dataclass
+class LaunchOptions:
+    mode: str = "sync"
+    out: Path = Path("runs")
+    group: int = 0                  # agents per process; 0 = one process per agent
+    domain_id: int | None = None
+    discovery: str = "localhost"
+    window: int = 64
+    timeout: float = 10.0
+    print_table: bool = True
+    extra_env: dict = field(default_factory=dict)
+
+
+@dataclass
+class LaunchResult:
+    code: int
+    run_dir: Path
+    bag: Path
+    domain_id: int
+    failures: list = field(default_factory=list)
+    wall_s: float = 0.0
+
+
+def check_distributable(scenario) -> None:
+    if scenario.norm_scope == "network":
+        raise ConfigError(scenario.source, "adaptation.normalisation",
+                          "is network: N = 1 + mu |eta|^2 over all agents needs every agent's "
+                          "regressor, which no node has", "agent (the distributed choice)")
+
+
+def agent_groups(m: int, group: int) -> list[list[int]]:
+    """Agent ids per process: one each, or ``group`` per process."""
+    size = group if group > 0 else 1
+    ids = list(range(1, m + 1))
+    return [ids[k:k + size] for k in range(0, m, size)]
+
+
+def _id_text(ids: list[int]) -> str:
+    return str(ids[0]) if len(ids) == 1 else f"{ids[0]}-{ids[-1]}"
+
+
+def launch(scenario, opts: LaunchOptions) -> LaunchResult:
+    """Run ``scenario`` as one process per node (or grouped), record it, return the result."""
+    check_distributable(scenario)
+    groups = agent_groups(scenario.m, opts.group)
+    if len(groups) + 2 > MAX_PROCESSES:
+        raise ConfigError("--group", "", f"{len(groups) + 2} processes exceed {MAX_PROCESSES} "
+                          "(Fast DDS localhost discovery reaches ~32 participants)",
+                          f"--group {-(-scenario.m // (MAX_PROCESSES - 2))} or more")
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    run_dir = Path(opts.out) / f"{scenario.name}-{opts.mode}-{stamp}-{os.getpid()}"
+    run_dir.mkdir(parents=True, exist_ok=False)
+    (run_dir / "scenario.yaml").write_text(scenario.text)
+    (run_dir / "graph.yaml").write_text(scenario.graph_text)
+    bag = run_dir / "bag"
+    laplacian = scenario.error_form == "laplacian"
+    info = {"scenario": scenario.name, "graph": scenario.graph.name, "mode": opts.mode,
+            "m": scenario.m, "dt": scenario.timing.dt, "delta": scenario.timing.delta,
+            "duration": scenario.timing.duration, "rounds": scenario.timing.rounds,
+            "tuner": scenario.tuner.kind, "error_form": scenario.error_form,
+            "group": opts.group, "processes": len(groups) + 2}
+    recorder = {"bag.path": str(bag), "topics": run_topics(scenario.m, laplacian,
+                                                           clock=opts.mode == "sync"),
+                "timing.delta": scenario.timing.delta, "timing.rounds": scenario.timing.rounds,
+                "mode": opts.mode, "run.scenario_file": str(run_dir / "scenario.yaml"),
+                "run.graph_file": str(run_dir / "graph.yaml"), "run.info_json": json.dumps(info),
+                "sync.window": opts.window, "sync.timeout": opts.timeout}
+    params = write_params_files(scenario, run_dir / "params", mode=opts.mode,
+                                window=opts.window, timeout=opts.timeout, recorder=recorder)
+    py = sys.executable
+    with reserve_domain(opts.domain_id) as domain:
+        env = child_environment(domain.domain_id, log_dir=run_dir / "logs" / "ros",
+                                discovery=opts.discovery)
+        env.update(opts.extra_env)
+        print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
+              f"{scenario.m} agents in {len(groups)} processes)", flush=True)
+        shm_before = snapshot_shm()
+        specs = [ChildSpec("recorder", [py, "-m", "netmrac_bag.recorder", "--ros-args",
+                                        "--params-file", str(params["recorder"])], env,
+                           ready_line="READY recorder", ready_timeout=READY_TIMEOUT)]
+        for ids in groups:
+            name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{_id_text(ids)}"
+            specs.append(ChildSpec(name, [py, "-m", "netmrac_agent.node", "--agents",
+                                          _id_text(ids), "--ros-args", "--params-file",
+                                          str(params["agents"])], env,
+                                   ready_line=f"READY {agent_node(ids[-1])}",
+                                   ready_timeout=READY_TIMEOUT))
+        specs.append(ChildSpec("leader", [py, "-m", "netmrac_leader.node", "--ros-args",
+                                          "--params-file", str(params["leader"])], env))
+        t0 = time.monotonic()
+        result = LaunchResult(0, run_dir, bag, domain.domain_id)
+        with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()]) as sup:
+            restore = install_signal_handlers(sup.request_stop)
+            try:
+                result.code, result.failures = _supervise(sup, specs)
+            finally:
+                others = [s.name for s in specs if s.name != "recorder" and s.name in sup.names()]
+                sup.stop(first=others)
+                restore()
+            result.wall_s = time.monotonic() - t0
+        removed = cleanup_shm(shm_before)
+        if removed:
+            print(f"removed {len(removed)} shared-memory leftovers", flush=True)
+    return result
+
+
+def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
+    """Start everything, wait for the end; 0, 130 (interrupted) or 1 (a node failed)."""
+    try:
+        sup.start_many(specs)       # every node waits for its matches, the leader for all
+    except RunError as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        return 1, [(str(exc), None)]
+    while True:
+        if sup.stop_requested:
+            return 130, []
+        failed = sup.failed()
+        if failed:
+            name, code = failed[0]
+            last = [ln for ln in sup.output(name) if ln.strip()][-1:] or ["(no output)"]
+            print(f"error: {name} failed (exit code {code}): {last[0]}", file=sys.stderr,
+                  flush=True)
+            return 1, failed
+        if not sup.running():
+            return 0, []
+        time.sleep(0.1)

@@ -1,0 +1,146 @@
+"""``leader``: simulates W_l(s) driven by r(t) and publishes r and y_l every round.
+
+Start by hand: ``python -m netmrac_leader.node --ros-args --params-file FILE``.
+Time starts when every node named in ``ready_nodes`` has announced itself on /netmrac/ready
+(each does so once all its publishers and subscriptions are matched) -- wherever it runs.
+Sync mode: round k is published only while k <= (recorder's last complete round) + window, so
+nothing outruns the recorder; /clock follows the simulation time. Realtime mode: a wall-clock
+timer at 1/Delta.
+"""
+from __future__ import annotations
+
+import time
+
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Int64, String
+
+from netmrac_wire import CLOCK, LEADER_R, LEADER_Y, PROGRESS, READY
+from netmrac_wire.codec import SampleCodec, split_ns
+from netmrac_wire.node_tools import (NodeFailure, matched, missing_matches, parameters_of,
+                                     run_nodes, wait_acked)
+from netmrac_wire.qos import data_qos, latched_qos
+
+from .model import LeaderModel
+from .params import leader_config
+
+START_TIMEOUT = 90.0
+PROGRESS_EVERY = 2.0   # s between progress lines on stdout
+
+
+class LeaderNode(Node):
+    def __init__(self):
+        super().__init__("leader", automatically_declare_parameters_from_overrides=True)
+        params = parameters_of(self)
+        self.cfg = cfg = leader_config(params)
+        self.model = LeaderModel(cfg.tf, cfg.reference, cfg.dt)
+        self.delta_ns = int(round(cfg.delta * 1e9))
+        self.finished = False
+        qos = data_qos(cfg.window)
+        self.pub_r = self.create_publisher(JointState, LEADER_R, qos)
+        self.pub_y = self.create_publisher(JointState, LEADER_Y, qos)
+        self.pub_clock = self.create_publisher(Clock, CLOCK, qos)
+        self.codec_r = SampleCodec("leader", ["r"])
+        self.codec_y = SampleCodec("leader", ["y"])
+        self.ready: set[str] = set()
+        self.create_subscription(String, READY, self._on_ready, latched_qos())
+        self.sync = cfg.mode == "sync"
+        self.progress = -1
+        self.subs = []
+        if self.sync:
+            self.subs.append(self.create_subscription(Int64, PROGRESS, self._on_progress,
+                                                      latched_qos(10)))
+        self.expected = [(self.pub_r, cfg.r_subscribers), (self.pub_y, cfg.y_subscribers)]
+        self.next_round = 0
+        self.started = False
+        self.created = time.monotonic()
+        self.last_change = time.monotonic()
+        self.last_print = 0.0
+        self.t_start = None
+        self.timer = self.create_timer(0.02, self._check_start)
+
+    def _on_ready(self, msg):
+        self.ready.add(msg.data)
+
+    def _on_progress(self, msg):
+        if msg.data > self.progress:
+            self.progress = msg.data
+            self.last_change = time.monotonic()
+            self._publish_allowed()
+
+    def _check_start(self):
+        if self.started:
+            self._watch()
+            return
+        waiting = [n for n in self.cfg.ready_nodes if n not in self.ready]
+        if waiting or not matched(self.expected, self.subs):
+            if time.monotonic() - self.created > START_TIMEOUT:
+                what = waiting and f"no ready message from {', '.join(waiting)}"
+                raise NodeFailure(f"leader: run did not start within {START_TIMEOUT:.0f} s: "
+                                  f"{what or ', '.join(missing_matches(self.expected, self.subs))}")
+            return
+        self.started = True
+        self.t_start = time.monotonic()
+        self.last_change = self.t_start
+        print(f"READY leader: all {len(self.cfg.ready_nodes)} nodes matched, time starts",
+              flush=True)
+        self.timer.cancel()
+        if self.sync:
+            self._publish_allowed()
+            self.timer = self.create_timer(0.5, self._watch)
+        else:
+            self.timer = self.create_timer(self.cfg.delta, self._publish_round)
+            self._publish_round()
+
+    def _publish_round(self):
+        if self.next_round > self.cfg.rounds:
+            self.finished = True
+            return
+        k = self.next_round
+        stamp = k * self.delta_ns
+        r = float(self.cfg.reference(k * self.cfg.delta))
+        self.pub_r.publish(self.codec_r.encode(stamp, [r]))
+        self.pub_y.publish(self.codec_y.encode(stamp, [self.model.output()]))
+        if self.sync:
+            sec, nsec = split_ns(stamp)
+            clock = Clock()
+            clock.clock.sec, clock.clock.nanosec = sec, nsec
+            self.pub_clock.publish(clock)
+        if k < self.cfg.rounds:
+            self.model.advance(self.cfg.substeps)
+        self.next_round += 1
+        now = time.monotonic()
+        if now - self.last_print > PROGRESS_EVERY:
+            self.last_print = now
+            rate = k / max(now - self.t_start, 1e-9)
+            print(f"progress: round {k}/{self.cfg.rounds} ({rate:.0f} rounds/s)", flush=True)
+
+    def _publish_allowed(self):
+        while self.next_round <= min(self.cfg.rounds, self.progress + self.cfg.window):
+            self._publish_round()
+        if self.progress >= self.cfg.rounds:
+            self.finished = True
+
+    def _watch(self):
+        if self.sync and time.monotonic() - self.last_change > self.cfg.timeout:
+            raise NodeFailure(f"leader: the recorder reported no progress for "
+                              f"{self.cfg.timeout:g} s (last complete round {self.progress})")
+
+    def flush(self):
+        wait_acked([self.pub_r, self.pub_y, self.pub_clock])
+        if self.t_start is not None:
+            wall = time.monotonic() - self.t_start
+            print(f"leader: {self.cfg.rounds} rounds in {wall:.2f} s "
+                  f"({self.cfg.rounds / max(wall, 1e-9):.0f} rounds/s)", flush=True)
+
+    def close(self):
+        pass
+
+
+def main(argv=None) -> None:
+    run_nodes(lambda: [LeaderNode()], args=argv)
+
+
+if __name__ == "__main__":
+    main()

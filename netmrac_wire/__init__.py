@@ -1,0 +1,48 @@
+"""The wire format of a netmrac run: topic names, QoS and the JointState sample layout.
+
+Every data topic carries ``sensor_msgs/msg/JointState``: ``header.stamp`` = simulation time
+t_k = k * Delta, ``header.frame_id`` = the publishing node, ``name`` = field names,
+``position`` = values (``velocity``/``effort`` empty). A bag is therefore self-describing in
+Foxglove or PlotJuggler (``/agent_3/state/theta_0`` ...).
+
+    /leader/r        [r]                   reference r(t_k)
+    /leader/y        [y]                   leader output y_l(t_k)
+    /agent_<i>/y     [y]                   follower output y_i(t_k) (what neighbours hear)
+    /agent_<i>/e     [e]                   e_i(t_k), only with the Laplacian error form
+    /agent_<i>/state [y, e, u, g, theta_0.., (xi_0..), (age_<j>.., missed)]
+    /clock           rosgraph_msgs/Clock   simulation time (sync mode)
+    /netmrac/ready   std_msgs/String       node name, once matched (transient local)
+    /netmrac/progress std_msgs/Int64       last round the recorder holds completely
+"""
+from __future__ import annotations
+
+LEADER_R = "/leader/r"
+LEADER_Y = "/leader/y"
+CLOCK = "/clock"
+READY = "/netmrac/ready"
+PROGRESS = "/netmrac/progress"
+JOINT_STATE = "sensor_msgs/msg/JointState"
+
+
+def agent_node(i: int) -> str:
+    return f"agent_{i}"
+
+
+def agent_y(i: int) -> str:
+    return f"/agent_{i}/y"
+
+
+def agent_e(i: int) -> str:
+    return f"/agent_{i}/e"
+
+
+def agent_state(i: int) -> str:
+    return f"/agent_{i}/state"
+
+
+def run_topics(m: int, laplacian: bool, clock: bool = True) -> list[str]:
+    """Every data topic of a run with m agents (what the recorder subscribes to)."""
+    topics = [LEADER_R, LEADER_Y]
+    for i in range(1, m + 1):
+        topics += [agent_y(i), agent_state(i)] + ([agent_e(i)] if laplacian else [])
+    return topics + ([CLOCK] if clock else [])

@@ -1,0 +1,124 @@
+"""Benchmark netmrac_bag: write and column-decode ~1.4 million JointState messages.
+
+Usage: ``python scripts/bench_bag.py [--messages 1400000] [--agents 13] [--compression zstd]``
+
+The messages mimic a netmrac run: ``/leader/{r,y}`` and ``/agent_<i>/{y,e,state}`` with one field
+each, except ``state`` with 12. Payloads are built from one rclpy-serialized template per topic
+(wire form) with stamps and values patched in, so building them does not dominate the run.
+Prints messages per second for writing and for decoding to columns, and checks a sample of
+decoded rows against ``rclpy.serialization.deserialize_message``.
+"""
+from __future__ import annotations
+
+import argparse
+import struct
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import netmrac_bag  # first: sets AMENT_PREFIX_PATH before rclpy is imported
+from netmrac_bag import canonical_cdr
+
+STATE_FIELDS = ["y", "e", "u", "g", "r"] + [f"theta_{k}" for k in range(7)]
+_MARKER = 1.2345678901234567e-300  # a position value that cannot occur by chance
+
+
+def topics(n_agents: int) -> dict[str, list[str]]:
+    """Topic -> field names of a netmrac run with ``n_agents`` agents."""
+    table = {"/leader/r": ["r"], "/leader/y": ["y"]}
+    for i in range(1, n_agents + 1):
+        table.update({f"/agent_{i}/y": ["y"], f"/agent_{i}/e": ["e"],
+                      f"/agent_{i}/state": STATE_FIELDS})
+    return table
+
+
+def payloads(frame_id: str, names: list[str], stamps_ns: np.ndarray,
+             values: np.ndarray) -> list[bytes]:
+    """Wire-form JointState payloads with the given stamps and position rows."""
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+
+    msg = JointState()
+    msg.header.frame_id, msg.name, msg.position = frame_id, names, [_MARKER] * len(names)
+    template = canonical_cdr(serialize_message(msg))
+    offset = template.find(struct.pack("<d", _MARKER))
+    rows = np.tile(np.frombuffer(template, np.uint8), (len(stamps_ns), 1))
+    rows[:, 4:8] = (stamps_ns // 1_000_000_000).astype("<i4")[:, None].view(np.uint8)
+    rows[:, 8:12] = (stamps_ns % 1_000_000_000).astype("<u4")[:, None].view(np.uint8)
+    rows[:, offset:offset + 8 * len(names)] = values.astype("<f8").view(np.uint8)
+    return [row.tobytes() for row in rows]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--messages", type=int, default=1_400_000)
+    parser.add_argument("--agents", type=int, default=13)
+    parser.add_argument("--compression", choices=["zstd", "lz4", "none"], default="zstd")
+    parser.add_argument("--out", type=Path, help="bag directory to write (default: a temp dir)")
+    args = parser.parse_args()
+
+    table = topics(args.agents)
+    steps = -(-args.messages // len(table))
+    stamps = np.arange(steps, dtype=np.int64) * 1_000_000  # 1 kHz simulation
+    rng = np.random.default_rng(0)
+    t0 = time.perf_counter()
+    data = {topic: payloads(topic.split("/")[1], names, stamps,
+                            rng.standard_normal((steps, len(names))))
+            for topic, names in table.items()}
+    total = steps * len(table)
+    print(f"built {total} payloads for {len(table)} topics in {time.perf_counter() - t0:.1f} s")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        bag_dir = args.out or Path(tmp) / "bench"
+        t0, c0 = time.perf_counter(), time.process_time()
+        with netmrac_bag.BagWriter(bag_dir, compression=args.compression) as writer:
+            channels = [(writer.add_topic(t, "sensor_msgs/msg/JointState"), data[t]) for t in table]
+            for k in range(steps):
+                log_time = int(stamps[k]) + 1_000
+                for channel, rows in channels:
+                    writer.write(channel, rows[k], log_time)
+        size = sum(f.stat().st_size for f in bag_dir.iterdir())
+        _report("write", total, t0, c0, f"{size / 1e6:.1f} MB on disk, {args.compression}")
+
+        t0, c0 = time.perf_counter(), time.process_time()
+        columns = netmrac_bag.read_joint_state_columns(bag_dir)
+        _report("decode", total, t0, c0, "open + read + columns")
+
+        t0, c0 = time.perf_counter(), time.process_time()
+        raw_count = sum(1 for _ in netmrac_bag.read_raw(bag_dir))
+        _report("raw", raw_count, t0, c0, "read_raw iteration")
+
+        _check_sample(columns, data, rng)
+    return 0
+
+
+def _report(what: str, count: int, wall0: float, cpu0: float, note: str) -> None:
+    """Print throughput by wall-clock time and by this process's CPU time (robust to load)."""
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
+    print(f"{what + ':':8}{count / wall:11,.0f} msgs/s wall ({wall:6.2f} s), "
+          f"{count / cpu:11,.0f} msgs/s CPU ({cpu:6.2f} s)  [{note}]")
+
+
+def _check_sample(columns: dict[str, netmrac_bag.JointStateColumns],
+                  data: dict[str, list[bytes]], rng: np.random.Generator) -> None:
+    """Compare random decoded rows with rclpy's deserialize_message."""
+    from rclpy.serialization import deserialize_message
+    from sensor_msgs.msg import JointState
+
+    checked = 0
+    for topic, cols in columns.items():
+        for i in rng.integers(0, len(cols), size=20):
+            msg = deserialize_message(data[topic][i], JointState)
+            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+            if (cols.stamp_ns[i] != stamp or tuple(msg.name) != cols.names
+                    or not np.array_equal(cols.values[i], np.asarray(msg.position))):
+                raise SystemExit(f"mismatch in {topic} row {i}")
+            checked += 1
+    print(f"checked {checked} sampled rows against deserialize_message: equal")
+
+
+if __name__ == "__main__":
+    sys.exit(main())

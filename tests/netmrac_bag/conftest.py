@@ -1,0 +1,11 @@
+"""Fixtures of the netmrac_bag tests."""
+from __future__ import annotations
+
+import pytest
+from bag_synthetic import SyntheticBag, write_synthetic_bag
+
+
+@pytest.fixture(scope="session")
+def synthetic_bag(tmp_path_factory: pytest.TempPathFactory) -> SyntheticBag:
+    """About 22k messages in 3 zstd chunks (1 MB uncompressed each), closed properly."""
+    return write_synthetic_bag(tmp_path_factory.mktemp("bags") / "run", steps=2500)
