@@ -112,7 +112,8 @@ class AgentCore:
         sample = AgentSample(y, e, float(sig["u"][0, 0]), g, sig["theta"][0, 0].copy(),
                              None if sig["xi"] is None else sig["xi"][0, 0].copy())
         if advance:
-            self.q = self.set.advance(self.q, c, self.config.dt, self.config.substeps)
+            with np.errstate(all="ignore"):      # divergence is reported by finite()
+                self.q = self.set.advance(self.q, c, self.config.dt, self.config.substeps)
             self.round += 1
         return sample
 

@@ -176,10 +176,15 @@ class AgentNode(Node):
         self._tick()
 
     def _tick(self):
-        if self.finished:
-            return
+        """Take every round that is due by the wall clock; a round taken late is a miss."""
+        due = int((time.monotonic() - self.t0_wall) / self.cfg.delta)
+        while not self.finished and self.core.round <= due:
+            late = self.core.round < due
+            self._realtime_round()
+            self.missed += int(late)
+
+    def _realtime_round(self):
         k = self.core.round
-        deadline = self.t0_wall + (k + 1) * self.cfg.delta
         ages, vals = [], {}
         for key in ["r"] + (["yl"] if self.core.hears_leader else []) + self.core.in_neighbours:
             kk, v = self.latest.get(key, (0, 0.0))
@@ -189,17 +194,14 @@ class AgentNode(Node):
         last = k >= self.rounds
         y_l = vals.get("yl", 0.0)
         e_out = {}
+        stamp = k * self.delta_ns
         if self.pub_e is not None:
-            self.pub_e.publish(self.codec_e.encode(k * self.delta_ns,
-                                                   [self.core.error(y_nb, y_l)]))
+            self.pub_e.publish(self.codec_e.encode(stamp, [self.core.error(y_nb, y_l)]))
             e_out = {j: self.latest.get(("e", j), (0, 0.0))[1] for j in self.core.out_neighbours}
-        y_now = self.core.output()
-        self.pub_y.publish(self.codec_y.encode(k * self.delta_ns, [y_now]))
+        self.pub_y.publish(self.codec_y.encode(stamp, [self.core.output()]))
         sample = self.core.step(vals["r"], y_nb, y_l, e_out, advance=not last)
-        if time.monotonic() > deadline:
-            self.missed += 1
-        self.pub_state.publish(self.codec_state.encode(k * self.delta_ns,
-                                                       sample.values() + ages + [self.missed]))
+        self.pub_state.publish(self.codec_state.encode(stamp, sample.values() + ages
+                                                       + [self.missed]))
         if last:
             self.finished = True
             print(f"{self.get_name()}: missed {self.missed} of {self.rounds + 1} deadlines",

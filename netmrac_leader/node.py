@@ -90,8 +90,8 @@ class LeaderNode(Node):
             self._publish_allowed()
             self.timer = self.create_timer(0.5, self._watch)
         else:
-            self.timer = self.create_timer(self.cfg.delta, self._publish_round)
-            self._publish_round()
+            self.timer = self.create_timer(self.cfg.delta, self._publish_due)
+            self._publish_due()
 
     def _publish_round(self):
         if self.next_round > self.cfg.rounds:
@@ -115,6 +115,12 @@ class LeaderNode(Node):
             self.last_print = now
             rate = k / max(now - self.t_start, 1e-9)
             print(f"progress: round {k}/{self.cfg.rounds} ({rate:.0f} rounds/s)", flush=True)
+
+    def _publish_due(self):
+        """Realtime: publish every round the wall clock has reached (catching up if late)."""
+        due = int((time.monotonic() - self.t_start) / self.cfg.delta)
+        while not self.finished and self.next_round <= due:
+            self._publish_round()
 
     def _publish_allowed(self):
         while self.next_round <= min(self.cfg.rounds, self.progress + self.cfg.window):

@@ -53,16 +53,8 @@ def simulate(scenario) -> Trajectory:
     Q = np.empty((K + 1, fs.nq))
     q = fs.q0.copy()
     zeros = np.zeros(fs.count)
-    for k in range(K + 1):
-        Q[k] = q
-        if k % CHECK_EVERY == 0 and not np.abs(q).max() < DIVERGENCE_BOUND:
-            _diverged(scenario, fs, Q[: k + 1])
-        if k == K:
-            break
-        y = fs.outputs(q)
-        ref = neighbour_reference(W, y, a_l, y_l[k])
-        out = out_neighbour_term(W_into, y - ref) if laplacian else zeros
-        q = fs.advance(q, fs.round_constants(r[k], ref, out), tm.dt, tm.substeps)
+    with np.errstate(all="ignore"):      # a diverging run is reported by _diverged
+        _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros)
     if not np.abs(Q).max() < DIVERGENCE_BOUND:
         _diverged(scenario, fs, Q)
     # the round constants again, in bulk, for the recorded signals
@@ -71,6 +63,23 @@ def simulate(scenario) -> Trajectory:
     OUT = out_neighbour_term(W_into, (Y - REF).T).T if laplacian else np.zeros_like(Y)
     C = fs.round_constants_bulk(r, REF, OUT)
     return _trajectory(scenario, fs, Q, C, r, y_l, "inprocess")
+
+
+def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) -> None:
+    """Fill Q with the state at every round; on divergence the rows after it are NaN."""
+    tm = scenario.timing
+    K = tm.rounds
+    for k in range(K + 1):
+        Q[k] = q
+        if k % CHECK_EVERY == 0 and not np.abs(q).max() < DIVERGENCE_BOUND:
+            Q[k + 1:] = np.nan
+            return
+        if k == K:
+            return
+        y = fs.outputs(q)
+        ref = neighbour_reference(W, y, a_l, y_l[k])
+        out = out_neighbour_term(W_into, y - ref) if laplacian else zeros
+        q = fs.advance(q, fs.round_constants(r[k], ref, out), tm.dt, tm.substeps)
 
 
 def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:

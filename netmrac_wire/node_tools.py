@@ -70,6 +70,11 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         for node in nodes:
             node.flush()
     except NetmracError as exc:
+        for node in nodes:           # deliver what was published before the failure
+            try:
+                node.flush()
+            except Exception:  # noqa: BLE001 - reporting the failure matters more
+                pass
         print(f"error: {exc}", file=sys.stderr, flush=True)
         code = exc.exit_code
     except (KeyboardInterrupt, ExternalShutdownException, RCLError):

@@ -1,0 +1,112 @@
+"""Realtime mode, nodes started by hand, failures and Ctrl-C -- all on real processes."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+from runtime_helpers import ROOT, write_case
+
+from netmrac_analysis.bag_trajectory import load_run
+from netmrac_graph.scenario import load_scenario
+from netmrac_launch.domains import reserve_domain
+from netmrac_launch.environment import child_environment
+from netmrac_launch.params_files import write_params_files
+from netmrac_launch.run import LaunchOptions, launch
+from netmrac_sim.network import simulate
+from netmrac_wire import run_topics
+
+
+def test_realtime_run_completes_and_records_ages(tmp_path):
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.5, delta=0.01))
+    result = launch(scenario, LaunchOptions(mode="realtime", out=tmp_path / "runs"))
+    assert result.code == 0
+    traj = load_run(result.bag).trajectory
+    assert len(traj.t) >= 0.9 * (scenario.timing.rounds + 1)
+    ages = traj.extra["age"]
+    assert set(ages) == {1, 2, 3}
+    assert set(ages[1]) == {"r", "leader", "2", "3"}
+    flat = np.concatenate([a for per in ages.values() for a in per.values()])
+    assert flat.min() >= -2 * scenario.timing.delta and np.median(flat) < 0.2
+    assert "missed" in traj.extra
+
+
+def test_nodes_started_by_hand_from_params_files(tmp_path):
+    """What a user does without the launcher: write params files, start each node."""
+    scenario = load_scenario(write_case(tmp_path, "path", 2, duration=0.05))
+    bag = tmp_path / "bag"
+    (tmp_path / "s.yaml").write_text(scenario.text)
+    (tmp_path / "g.yaml").write_text(scenario.graph_text)
+    recorder = {"bag.path": str(bag), "topics": run_topics(2, False),
+                "timing.delta": scenario.timing.delta, "timing.rounds": scenario.timing.rounds,
+                "mode": "sync", "run.scenario_file": str(tmp_path / "s.yaml"),
+                "run.graph_file": str(tmp_path / "g.yaml"),
+                "run.info_json": '{"delta": %r}' % scenario.timing.delta,
+                "sync.window": 8, "sync.timeout": 20.0}
+    files = write_params_files(scenario, tmp_path / "params", mode="sync", window=8,
+                               timeout=20.0, recorder=recorder)
+    assert yaml.safe_load(files["agents"].read_text())["agent_1"]["ros__parameters"][
+        "agent_id"] == 1
+    py = sys.executable
+    commands = [[py, "-m", "netmrac_bag.recorder", "--ros-args", "--params-file",
+                 str(files["recorder"])],
+                [py, "-m", "netmrac_agent.node", "--agents", "1", "--ros-args", "--params-file",
+                 str(files["agents"])],
+                [py, "-m", "netmrac_agent.node", "--agents", "2", "--ros-args", "--params-file",
+                 str(files["agents"])],
+                [py, "-m", "netmrac_leader.node", "--ros-args", "--params-file",
+                 str(files["leader"])]]
+    with reserve_domain() as domain:
+        env = child_environment(domain.domain_id, log_dir=tmp_path / "log")
+        procs = [subprocess.Popen(c, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                  text=True) for c in commands]
+        try:
+            outs = [p.communicate(timeout=120)[0] for p in procs]
+        finally:
+            for p in procs:
+                if p.poll() is None:
+                    p.kill()
+                    p.wait()
+    assert [p.returncode for p in procs] == [0, 0, 0, 0], outs
+    np.testing.assert_allclose(load_run(bag).trajectory.y, simulate(scenario).y, rtol=1e-9)
+
+
+def test_launcher_exits_non_zero_naming_a_diverging_agent(tmp_path, capfd):
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=3.0,
+                                        gamma=3.0e4))
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs"))
+    assert result.code == 1
+    err = capfd.readouterr().err
+    assert "diverged" in err and "agent_" in err and "t = " in err
+    import re
+    t_fail = float(re.search(r"t = ([0-9.e+-]+) s", err).group(1))
+    run = load_run(result.bag)        # the bag is readable up to the failure
+    assert run.trajectory.t[-1] >= t_fail - 2 * scenario.timing.delta
+
+
+def test_ctrl_c_leaves_a_readable_bag(tmp_path):
+    path = write_case(tmp_path, "star", 3, duration=60.0)
+    proc = subprocess.Popen([sys.executable, str(ROOT / "scripts/launch.py"), str(path),
+                             "--out", str(tmp_path / "runs")], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, cwd=ROOT)
+    lines = []
+    try:
+        deadline = time.monotonic() + 120
+        for line in proc.stdout:
+            lines.append(line)
+            if "progress: round" in line and not line.strip().endswith("(0 rounds/s)"):
+                break
+            assert time.monotonic() < deadline, "".join(lines)
+        proc.send_signal(signal.SIGINT)
+        rest, _ = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130, "".join(lines) + rest
+    bags = list((tmp_path / "runs").glob("*/bag"))
+    assert len(bags) == 1 and (bags[0] / "metadata.yaml").exists()
+    assert len(load_run(bags[0]).trajectory.t) > 10
+    assert "network" in rest        # the summary table was printed

@@ -1,0 +1,60 @@
+"""Sync mode over real DDS equals the in-process simulation; the bag is complete and standard."""
+from pathlib import Path
+
+import numpy as np
+import pytest
+from runtime_helpers import write_case
+
+from netmrac_analysis.bag_trajectory import load_run
+from netmrac_bag.reader import read_topics
+from netmrac_graph.scenario import load_scenario
+from netmrac_launch.run import LaunchOptions, launch
+from netmrac_sim.network import simulate
+from netmrac_wire import run_topics
+
+CASES = [("star", 3, "gradient", "local"), ("cyclic", 4, "ht1", "laplacian"),
+         ("path", 3, "ht2", "laplacian"), ("star", 3, "ht1", "local"),
+         ("cyclic", 3, "gradient", "laplacian"), ("path", 3, "ht2", "local")]
+
+
+@pytest.mark.parametrize("topology, m, tuner, error", CASES,
+                         ids=[f"{c[0]}{c[1]}-{c[2]}-{c[3]}" for c in CASES])
+def test_sync_run_equals_in_process(tmp_path, topology, m, tuner, error):
+    scenario = load_scenario(write_case(tmp_path, topology, m, tuner=tuner, error=error))
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs"))
+    assert result.code == 0
+    run = load_run(result.bag)
+    ref = simulate(scenario)
+    for name in ("y", "e", "u", "theta", "y_leader", "r"):
+        np.testing.assert_allclose(getattr(run.trajectory, name), getattr(ref, name),
+                                   rtol=1e-9, atol=1e-12, err_msg=name)
+    # every topic holds one message per round, none skipped or duplicated
+    rounds = scenario.timing.rounds
+    topics = read_topics(result.bag)
+    expected = run_topics(scenario.m, error == "laplacian")
+    assert sorted(topics) == sorted(expected)
+    assert {t: info.message_count for t, info in topics.items()} == {t: rounds + 1
+                                                                     for t in expected}
+
+
+def test_bag_reads_the_same_with_rosbags_and_mcap_ros2(tmp_path):
+    from mcap_ros2.reader import read_ros2_messages
+    from rosbags.highlevel import AnyReader
+
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.1))
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs"))
+    assert result.code == 0
+    ours = load_run(result.bag).trajectory
+    with AnyReader([Path(result.bag)]) as reader:
+        conns = [c for c in reader.connections if c.topic == "/agent_2/state"]
+        rb = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(conns)]
+    mc = [m.ros_msg for m in read_ros2_messages(str(next(Path(result.bag).glob("*.mcap"))),
+                                                topics=["/agent_2/state"])]
+    assert len(rb) == len(mc) == len(ours.t)
+    rb_vals = np.array([m.position for m in sorted(rb, key=lambda m: m.header.stamp.sec * 10**9
+                                                   + m.header.stamp.nanosec)])
+    mc_vals = np.array([m.position for m in sorted(mc, key=lambda m: m.header.stamp.sec * 10**9
+                                                   + m.header.stamp.nanosec)])
+    np.testing.assert_array_equal(rb_vals, mc_vals)
+    np.testing.assert_array_equal(rb_vals[:, 0], ours.y[:, 1])
+    assert list(rb[0].name[:4]) == ["y", "e", "u", "g"]
