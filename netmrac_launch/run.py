@@ -33,7 +33,7 @@ class LaunchOptions:
     discovery: str = "localhost"
     window: int = 64
     timeout: float = 10.0
-    print_table: bool = True
+    only: tuple[str, ...] = ()       # node names this launcher starts (multi-host); () = all
     extra_env: dict = field(default_factory=dict)
 
 
@@ -113,6 +113,8 @@ def launch(scenario, opts: LaunchOptions) -> LaunchResult:
                                    ready_timeout=READY_TIMEOUT))
         specs.append(ChildSpec("leader", [py, "-m", "netmrac_leader.node", "--ros-args",
                                           "--params-file", str(params["leader"])], env))
+        if opts.only:
+            specs = [s for s in specs if _selected(s.name, opts.only)]
         t0 = time.monotonic()
         result = LaunchResult(0, run_dir, bag, domain.domain_id)
         with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()]) as sup:
@@ -124,10 +126,71 @@ def launch(scenario, opts: LaunchOptions) -> LaunchResult:
                 sup.stop(first=others)
                 restore()
             result.wall_s = time.monotonic() - t0
+        if result.failures:
+            _report_failure_round(result, scenario)
         removed = cleanup_shm(shm_before)
         if removed:
             print(f"removed {len(removed)} shared-memory leftovers", flush=True)
     return result
+
+
+def _report_failure_round(result: LaunchResult, scenario) -> None:
+    """Name the round each failed node last delivered, read back from the bag."""
+    from netmrac_bag.reader import read_joint_state_columns
+    from netmrac_wire import LEADER_R, agent_state
+
+    for name, _code in result.failures:
+        if not isinstance(name, str) or not (name == "leader" or name.startswith("agent_")):
+            continue
+        topic = LEADER_R if name == "leader" else agent_state(int(name.split("_")[1]))
+        try:
+            cols = read_joint_state_columns(result.bag, topics=[topic])
+        except Exception:  # noqa: BLE001 - the bag may be unreadable: say so
+            print(f"error: {name}: the bag cannot tell its last round", file=sys.stderr)
+            continue
+        col = cols.get(topic)
+        k = int(col.stamp_ns.max() // int(round(scenario.timing.delta * 1e9))) \
+            if col is not None and len(col) else -1
+        print(f"error: {name} stopped after round {k} (t = {max(k, 0) * scenario.timing.delta:.4g}"
+              f" s); the bag holds every sample up to there", file=sys.stderr, flush=True)
+
+
+def parse_only(text: str, m: int) -> tuple[str, ...]:
+    """``leader,recorder`` / ``agents:1-4`` / ``agent_3,agents:5-6`` -> node names."""
+    names: list[str] = []
+    for part in filter(None, (p.strip() for p in text.split(","))):
+        if part in ("leader", "recorder"):
+            names.append(part)
+        elif part.startswith("agents:") or part.startswith("agent_"):
+            lo, _, hi = part.split(":", 1)[1].partition("-") if ":" in part \
+                else (part[6:], "", "")
+            try:
+                ids = range(int(lo), int(hi or lo) + 1)
+            except ValueError:
+                ids = range(0)
+            if not ids or ids[0] < 1 or ids[-1] > m:
+                raise ConfigError("--only", "", f"{part!r} names no agents of 1..{m}",
+                                  "leader, recorder, agent_3, agents:1-4")
+            names += [agent_node(i) for i in ids]
+        else:
+            raise ConfigError("--only", "", f"{part!r} is not a node selection",
+                              "a comma list of leader, recorder, agent_<i>, agents:<i>-<j>")
+    if not names:
+        raise ConfigError("--only", "", "selects no node", "leader, recorder, agents:1-4")
+    return tuple(names)
+
+
+def _selected(process: str, only: tuple[str, ...]) -> bool:
+    """A process runs here when it hosts a selected node (an agent group: all of them)."""
+    if process.startswith("agents_"):
+        lo, hi = (int(x) for x in process[7:].split("-"))
+        ids = [agent_node(i) for i in range(lo, hi + 1)]
+        chosen = [n for n in ids if n in only]
+        if chosen and len(chosen) != len(ids):
+            raise ConfigError("--only", "", f"splits the process {process}",
+                              "select whole --group blocks")
+        return bool(chosen)
+    return process in only
 
 
 def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:

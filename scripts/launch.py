@@ -16,7 +16,7 @@ from pathlib import Path
 from netmrac_graph.cli import ArgumentParser
 from netmrac_graph.errors import ConfigError, run_cli
 from netmrac_graph.scenario import load_scenario
-from netmrac_launch.run import LaunchOptions, launch
+from netmrac_launch.run import LaunchOptions, launch, parse_only
 
 
 def main() -> int:
@@ -33,13 +33,22 @@ def main() -> int:
                         help="rounds the leader may run ahead of the recorder (sync)")
     parser.add_argument("--timeout", type=float, default=10.0,
                         help="s a sync node waits for a neighbour before failing the run")
+    parser.add_argument("--only", help="start only these nodes (multi-host): e.g. "
+                        "leader,recorder or agents:1-4; use the same --domain-id everywhere")
+    parser.add_argument("--discovery", choices=("localhost", "subnet"), default="localhost",
+                        help="DDS discovery range (subnet: multicast on the network)")
     args = parser.parse_args()
     if args.group < 0:
         raise ConfigError("--group", "", f"is {args.group}", "K >= 1, or 0 for one per agent")
     scenario = load_scenario(args.scenario, graph=args.graph, duration=args.duration)
+    only = parse_only(args.only, scenario.m) if args.only else ()
+    if only and args.domain_id is None:
+        raise ConfigError("--only", "", "needs --domain-id: every host of the run must use "
+                          "the same domain", "--domain-id N")
     result = launch(scenario, LaunchOptions(mode=args.mode, out=Path(args.out), group=args.group,
                                             domain_id=args.domain_id, window=args.window,
-                                            timeout=args.timeout))
+                                            timeout=args.timeout, only=only,
+                                            discovery=args.discovery))
     _summary(result)
     return result.code
 
