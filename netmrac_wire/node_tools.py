@@ -1,6 +1,7 @@
 """Small pieces every netmrac node shares: parameters as a dict, matching checks, clean spin."""
 from __future__ import annotations
 
+import os
 import sys
 import time
 from typing import Callable, Iterable
@@ -61,12 +62,17 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
     code = 0
     nodes: list = []
     rclpy.init(args=args)
-    executor = SingleThreadedExecutor()
     try:
         nodes = make_nodes()
-        for node in nodes:
-            executor.add_node(node)
-        spin_until(executor, lambda: all(n.finished for n in nodes))
+        finished = lambda: all(n.finished for n in nodes)  # noqa: E731
+        if os.environ.get("NETMRAC_EXECUTOR") == "single":
+            executor = SingleThreadedExecutor()
+            for node in nodes:
+                executor.add_node(node)
+            spin_until(executor, finished)
+        else:
+            from .waitloop import spin_until as spin_waitset
+            spin_waitset(nodes, finished, rclpy.get_default_context())
         for node in nodes:
             node.flush()
     except NetmracError as exc:
