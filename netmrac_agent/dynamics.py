@@ -31,7 +31,7 @@ from .filters import filter_matrices
 from .plant import TransferFunction, controllable_canonical
 from .tuners import TUNER_RATES, uses_norm, uses_xi
 
-SPARSE_ABOVE = 400   # state dimension beyond which sparse products beat dense ones
+SPARSE_ABOVE = 300   # plant+filter states beyond which sparse products beat dense ones
 
 
 @dataclass(frozen=True)
@@ -140,7 +140,9 @@ class FollowerSet:
             Mn = ctrl.mu * np.kron(np.eye(count), np.ones((self.p, self.p)))
         else:
             Mn = np.full((npar, npar), ctrl.mu)
-        self._sparse = self.nq > SPARSE_ABOVE
+        # only s = [x, z, w] enters the linear part: the gain columns of K are zero
+        K = K[:, :ns]
+        self._sparse = ns > SPARSE_ABOVE
         conv = (lambda M: sp.csr_array(M)) if self._sparse else (lambda M: M)
         self.K, self.BS, self.Mn = conv(K), conv(BS), conv(Mn)
         self.K_dense, self.c0, self.Kh, self.Cy, self.cy = K, c0, Kh, Cy, cy
@@ -168,7 +170,7 @@ class FollowerSet:
     def derivative(self, q: np.ndarray, c: np.ndarray) -> np.ndarray:
         """dq/dt for held-input constants ``c`` (see the module docstring)."""
         npar, ns = self.np, self.ns
-        v = self.K @ q + c
+        v = self.K @ q[:ns] + c
         eta = v[:npar]
         forcing = v[npar:2 * npar] * eta            # -gamma sign(k_p) g_i eta_i
         theta = q[ns:ns + npar]
@@ -198,7 +200,7 @@ class FollowerSet:
         Returns y, u (K x count), eta, theta and xi (K x count x p; xi None for gradient).
         """
         npar, ns, count, p = self.np, self.ns, self.count, self.p
-        eta = (Q @ self.K_dense[:npar].T + C[:, :npar]).reshape(-1, count, p)
+        eta = (Q[:, :ns] @ self.K_dense[:npar].T + C[:, :npar]).reshape(-1, count, p)
         theta = Q[:, ns:ns + npar].reshape(-1, count, p)
         return {"y": Q @ self.Cy.T + self.cy, "u": (theta * eta).sum(axis=2), "eta": eta,
                 "theta": theta,

@@ -38,6 +38,15 @@ MAX_PARTICIPANTS_LIMIT = 120
 
 PROFILE_NAME = "netmrac_participant"
 
+WRITER_PROFILE_NAME = "netmrac_writer"
+
+HEARTBEAT_PERIOD_MS = 50
+"""Heartbeat period of reliable writers in the profile (localhost and subnet discovery).
+
+A reliable reader asks for a lost sample again only when a heartbeat tells it what it misses;
+Fast DDS's default period is 3 s, and in sync mode (one round in flight per link) every lost
+datagram would stall the run that long. Measured on a 10 % lossy link: docs/multi-host.md."""
+
 
 def profile_xml(
     *,
@@ -101,6 +110,16 @@ def profile_xml(
                            "        <type>SHM</type>\n"
                            "      </transport_descriptor>\n")
         ids.insert(0, "netmrac_shm")
+    # every run: a reliable reader re-requests a lost datagram (loopback drops them too, in
+    # bursts) only when a heartbeat arrives; Fast DDS's 3 s default would stall sync mode
+    writer = (f'    <data_writer profile_name="{WRITER_PROFILE_NAME}" is_default_profile="true">\n'
+              "      <times>\n"
+              "        <heartbeatPeriod>\n"
+              "          <sec>0</sec>\n"
+              f"          <nanosec>{HEARTBEAT_PERIOD_MS * 1_000_000}</nanosec>\n"
+              "        </heartbeatPeriod>\n"
+              "      </times>\n"
+              "    </data_writer>\n")
     user_transports = "".join(f"          <transport_id>{escape(i)}</transport_id>\n" for i in ids)
     return (
         '<?xml version="1.0" encoding="UTF-8" ?>\n'
@@ -120,6 +139,7 @@ def profile_xml(
         "        </userTransports>\n"
         "      </rtps>\n"
         "    </participant>\n"
+        f"{writer}"
         "  </profiles>\n"
         "</dds>\n"
     )

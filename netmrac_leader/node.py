@@ -129,9 +129,10 @@ class LeaderNode(Node):
             self.finished = True
 
     def _watch(self):
-        if self.sync and time.monotonic() - self.last_change > self.cfg.timeout:
+        # twice the nodes' timeout: the recorder or an agent names the silent topic first
+        if self.sync and time.monotonic() - self.last_change > 2 * self.cfg.timeout:
             raise NodeFailure(f"leader: the recorder reported no progress for "
-                              f"{self.cfg.timeout:g} s (last complete round {self.progress})")
+                              f"{2 * self.cfg.timeout:g} s (last complete round {self.progress})")
 
     def flush(self):
         wait_acked([self.pub_r, self.pub_y, self.pub_clock])
