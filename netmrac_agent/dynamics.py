@@ -150,6 +150,7 @@ class FollowerSet:
         self._rates = TUNER_RATES[ctrl.tuner]
         self._beta = ctrl.beta
         self._needs_norm = uses_norm(ctrl.tuner)
+        self._derivative = self._make_derivative()
 
     # -- per round -------------------------------------------------------------------------
     def round_constants(self, r: float, ref: np.ndarray, out: np.ndarray | None = None):
@@ -169,21 +170,40 @@ class FollowerSet:
     # -- dynamics --------------------------------------------------------------------------
     def derivative(self, q: np.ndarray, c: np.ndarray) -> np.ndarray:
         """dq/dt for held-input constants ``c`` (see the module docstring)."""
-        npar, ns = self.np, self.ns
-        v = self.K @ q[:ns] + c
-        eta = v[:npar]
-        forcing = v[npar:2 * npar] * eta            # -gamma sign(k_p) g_i eta_i
-        theta = q[ns:ns + npar]
-        ds = v[2 * npar:] + self.BS @ (theta * eta)  # u_i = theta_i^T eta_i enters B and vartheta
+        return self._derivative(q, c)
+
+    def _make_derivative(self):
+        """The derivative as a closure over its matrices and slices (an RK4 stage is ~10 numpy
+        calls, so attribute look-ups are a visible share of it)."""
+        K, BS, Mn, rates, beta = self.K, self.BS, self.Mn, self._rates, self._beta
+        s_part, theta_part, xi_part = slice(0, self.ns), slice(self.ns, self.ns + self.np), \
+            slice(self.ns + self.np, None)
+        eta_rows, g_rows, s_rows = slice(0, self.np), slice(self.np, 2 * self.np), \
+            slice(2 * self.np, None)
+        concatenate = np.concatenate
+
         if not self.has_xi:
-            return np.concatenate((ds, forcing))
-        norm = 1.0 + self.Mn @ (eta * eta) if self._needs_norm else 1.0
-        dtheta, dxi = self._rates(forcing, theta, q[ns + npar:], norm, self._beta)
-        return np.concatenate((ds, dtheta, dxi))
+            def derivative(q, c):
+                v = K @ q[s_part] + c
+                eta = v[eta_rows]
+                # u_i = theta_i^T eta_i enters through B and vartheta; theta' = -gamma sgn g eta
+                return concatenate((v[s_rows] + BS @ (q[theta_part] * eta), v[g_rows] * eta))
+            return derivative
+
+        needs_norm = self._needs_norm
+
+        def derivative(q, c):
+            v = K @ q[s_part] + c
+            eta = v[eta_rows]
+            theta = q[theta_part]
+            norm = 1.0 + Mn @ (eta * eta) if needs_norm else 1.0
+            dtheta, dxi = rates(v[g_rows] * eta, theta, q[xi_part], norm, beta)
+            return concatenate((v[s_rows] + BS @ (theta * eta), dtheta, dxi))
+        return derivative
 
     def advance(self, q: np.ndarray, c: np.ndarray, dt: float, steps: int) -> np.ndarray:
         """``steps`` classical RK4 steps of size dt with the round's held inputs."""
-        f = self.derivative
+        f = self._derivative
         half, sixth = 0.5 * dt, dt / 6.0
         for _ in range(steps):
             k1 = f(q, c)
