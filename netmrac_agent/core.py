@@ -105,12 +105,12 @@ class AgentCore:
                                         self.leader_weight, y_leader))
         out = float(out_neighbour_term(self.weights_into, self._vector(e_out or {})))
         c = self.set.round_constants(r, np.array([ref]), np.array([out]))
-        sig = self.set.signals(self.q[None, :], c[None, :])
-        y = float(sig["y"][0, 0])
+        y_vec, u_vec, theta, xi = self.set.sample(self.q, c)
+        y = float(y_vec[0])
         e = y - ref
         g = e - out if self.laplacian else e
-        sample = AgentSample(y, e, float(sig["u"][0, 0]), g, sig["theta"][0, 0].copy(),
-                             None if sig["xi"] is None else sig["xi"][0, 0].copy())
+        sample = AgentSample(y, e, float(u_vec[0]), g, theta[0].copy(),
+                             None if xi is None else xi[0].copy())
         if advance:
             with np.errstate(all="ignore"):      # divergence is reported by finite()
                 self.q = self.set.advance(self.q, c, self.config.dt, self.config.substeps)

@@ -213,6 +213,15 @@ class FollowerSet:
             q = q + sixth * (k1 + 2.0 * (k2 + k3) + k4)
         return q
 
+    def sample(self, q: np.ndarray, c: np.ndarray):
+        """(y, u, theta, xi) of one state ``q`` with round constants ``c`` (cheap, per round)."""
+        npar, ns, count, p = self.np, self.ns, self.count, self.p
+        eta = self.K[:npar] @ q[:ns] + c[:npar]
+        theta = q[ns:ns + npar]
+        u = (theta * eta).reshape(count, p).sum(axis=1)
+        xi = q[ns + npar:].reshape(count, p) if self.has_xi else None
+        return self.Cy @ q + self.cy, u, theta.reshape(count, p), xi
+
     # -- signals for recording ---------------------------------------------------------------
     def signals(self, Q: np.ndarray, C: np.ndarray) -> dict[str, np.ndarray]:
         """Per-sample signals from states ``Q`` (K x nq) and round constants ``C`` (K x rows).
