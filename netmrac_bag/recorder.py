@@ -19,15 +19,19 @@ from rclpy.node import Node
 from std_msgs.msg import Int64, String
 
 from netmrac_graph.errors import ConfigError
+from netmrac_graph.yamlfile import check_number
 from netmrac_wire import CLOCK, JOINT_STATE, PROGRESS, READY
 from netmrac_wire.codec import stamp_ns
-from netmrac_wire.node_tools import NodeFailure, matched, parameters_of, run_nodes
+from netmrac_wire.node_tools import NodeFailure, matched, parameters_of, run_nodes, wait_acked
 from netmrac_wire.qos import data_qos, latched_qos
 
 from .run_files import write_run_files
 from .writer import BagWriter, offered_qos_yaml
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
+REQUIRED = ("bag.path", "topics", "timing.delta", "timing.rounds", "mode", "sync.window",
+            "sync.timeout")
+OPTIONAL = ("run.scenario_file", "run.graph_file", "run.info_json")
 START_TIMEOUT = 90.0
 
 
@@ -36,10 +40,20 @@ class RecorderNode(Node):
         super().__init__("recorder", automatically_declare_parameters_from_overrides=True)
         p = parameters_of(self)
         src = "ros-params of recorder"
-        for key in ("bag.path", "topics", "timing.delta", "timing.rounds", "mode",
-                    "sync.window", "sync.timeout"):
+        for key in REQUIRED:
             if key not in p:
                 raise ConfigError(src, key, "is missing", "see netmrac_bag/recorder.py")
+        unknown = sorted(set(p) - set(REQUIRED) - set(OPTIONAL))
+        if unknown:
+            raise ConfigError(src, unknown[0], "is not a known parameter",
+                              ", ".join(REQUIRED + OPTIONAL))
+        if p["mode"] not in ("sync", "realtime"):
+            raise ConfigError(src, "mode", f"is {p['mode']!r}", "sync | realtime")
+        check_number(p["timing.delta"], src, "timing.delta", low=0.0, low_open=True)
+        check_number(p["sync.timeout"], src, "sync.timeout", low=0.0, low_open=True)
+        for key in ("timing.rounds", "sync.window"):
+            if isinstance(p[key], bool) or not isinstance(p[key], int) or p[key] < 1:
+                raise ConfigError(src, key, f"is {p[key]!r}", "an integer >= 1")
         self.topics = list(p["topics"])
         self.delta_ns = int(round(p["timing.delta"] * 1e9))
         self.rounds = int(p["timing.rounds"])
@@ -123,7 +137,9 @@ class RecorderNode(Node):
                               f"on {', '.join(missing)}")
 
     def flush(self):
+        """Tell the leader the final round -- and make sure it heard it before exiting."""
         self.pub_progress.publish(Int64(data=self.complete))
+        wait_acked([self.pub_progress], timeout_s=5.0)
 
     def close(self):
         self.writer.close()
@@ -149,7 +165,7 @@ def _message_class(msg_type: str):
 
 
 def main(argv=None) -> None:
-    run_nodes(lambda: [RecorderNode()], args=argv)
+    run_nodes(lambda: [RecorderNode()], args=argv, names=["recorder"])
 
 
 if __name__ == "__main__":

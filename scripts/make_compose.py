@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""Write a docker compose file that runs a scenario with one container per ROS node.
+
+    python scripts/make_compose.py SCENARIO [--graph FILE] [-o FILE] [--network bridge|host]
+                                   [--mode sync|realtime] [--duration S] [--domain-id N]
+                                   [--image NAME] [--group K] [--user UID:GID]
+
+Next to the compose file it writes ``params/`` (the ROS params files of write_params_files,
+the scenario and graph texts the recorder embeds in the bag, the Fast DDS profile) and
+``out/`` (bag and ROS logs). Every service runs in ``/netmrac`` with ``./params`` mounted
+read-only at ``/netmrac/params`` and ``./out`` at ``/netmrac/out``, so all paths in the
+generated files are relative. Build the image first (docker/Dockerfile), then
+``docker compose -f FILE up``. See docs/deployment.md.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from netmrac_graph.cli import ArgumentParser
+from netmrac_graph.errors import ConfigError, run_cli
+from netmrac_graph.scenario import Scenario, load_scenario
+from netmrac_launch.environment import (DISCOVERY_RANGES, MAX_DOMAIN_ID, PROFILE_FILENAME,
+                                        RMW_IMPLEMENTATION)
+from netmrac_launch.fastdds import MAX_PARTICIPANTS_LIMIT, write_profile
+from netmrac_launch.params_files import write_params_files
+from netmrac_launch.run import agent_groups, check_distributable
+from netmrac_wire import agent_node, run_topics
+
+NETWORKS = ("bridge", "host")
+DEFAULT_DOMAIN_ID = 42
+"""Fixed at generation time (a compose file cannot reserve one); change it with --domain-id."""
+DEFAULT_IMAGE = "netmrac:latest"
+WORKDIR = "/netmrac"
+"""Working directory of every container; ./params and ./out are mounted below it."""
+
+
+def recorder_parameters(scenario: Scenario, *, mode: str, window: int, timeout: float,
+                        group: int, processes: int) -> dict[str, Any]:
+    """The recorder's ros__parameters, as netmrac_launch.run builds them, with relative paths."""
+    info = {"scenario": scenario.name, "graph": scenario.graph.name, "mode": mode,
+            "m": scenario.m, "dt": scenario.timing.dt, "delta": scenario.timing.delta,
+            "duration": scenario.timing.duration, "rounds": scenario.timing.rounds,
+            "tuner": scenario.tuner.kind, "error_form": scenario.error_form,
+            "group": group, "processes": processes}
+    return {"bag.path": "out/bag",
+            "topics": run_topics(scenario.m, scenario.error_form == "laplacian",
+                                 clock=mode == "sync"),
+            "timing.delta": scenario.timing.delta, "timing.rounds": scenario.timing.rounds,
+            "mode": mode, "run.scenario_file": "params/scenario.yaml",
+            "run.graph_file": "params/graph.yaml", "run.info_json": json.dumps(info),
+            "sync.window": window, "sync.timeout": timeout}
+
+
+def service_environment(domain_id: int, network: str) -> dict[str, str]:
+    """ROS/DDS variables of every service (the container counterpart of child_environment)."""
+    return {
+        "ROS_DOMAIN_ID": str(domain_id),
+        # host: the netmrac profile does localhost discovery itself (see
+        # docs/runtime-environment.md, "Why SYSTEM_DEFAULT"); bridge: multicast on the bridge.
+        "ROS_AUTOMATIC_DISCOVERY_RANGE": "SYSTEM_DEFAULT" if network == "host"
+        else DISCOVERY_RANGES["subnet"],
+        "RMW_IMPLEMENTATION": RMW_IMPLEMENTATION,
+        "FASTRTPS_DEFAULT_PROFILES_FILE": f"params/{PROFILE_FILENAME}",
+        "ROS_LOG_DIR": "out/logs",
+        "PYTHONUNBUFFERED": "1",
+        "RCUTILS_COLORIZED_OUTPUT": "0",
+    }
+
+
+def project_name(text: str) -> str:
+    """A compose project name (lower-case letters, digits, '-' and '_') from a scenario name."""
+    name = re.sub(r"[^a-z0-9_-]+", "-", text.lower()).strip("-_")
+    return f"netmrac-{name}" if name else "netmrac"
+
+
+def compose_document(scenario: Scenario, *, network: str, domain_id: int, image: str,
+                     group: int, user: str | None) -> dict[str, Any]:
+    """The compose file as a mapping: recorder, agent services and leader, in start order."""
+    env = service_environment(domain_id, network)
+    volumes = ["./params:/netmrac/params:ro", "./out:/netmrac/out"]
+
+    def service(argv: list[str]) -> dict[str, Any]:
+        spec: dict[str, Any] = {"image": image, "init": True, "working_dir": WORKDIR,
+                                "command": argv, "environment": dict(env),
+                                "volumes": list(volumes)}
+        if user:
+            spec["user"] = user
+        if network == "host":
+            spec["network_mode"] = "host"
+        else:
+            spec["networks"] = ["netmrac"]
+        spec["restart"] = "no"
+        return spec
+
+    services: dict[str, Any] = {
+        "recorder": service(["recorder", "--ros-args", "--params-file", "params/recorder.yaml"])}
+    for ids in agent_groups(scenario.m, group):
+        text = str(ids[0]) if len(ids) == 1 else f"{ids[0]}-{ids[-1]}"
+        name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{text}"
+        services[name] = service(["agent", "--agents", text, "--ros-args", "--params-file",
+                                  "params/agents.yaml"])
+    leader = service(["leader", "--ros-args", "--params-file", "params/leader.yaml"])
+    leader["depends_on"] = list(services)   # it waits for their READY anyway; start it last
+    services["leader"] = leader
+    doc: dict[str, Any] = {"name": project_name(scenario.name), "services": services}
+    if network == "bridge":
+        doc["networks"] = {"netmrac": {"driver": "bridge"}}
+    return doc
+
+
+def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
+                  mode: str = "sync", domain_id: int = DEFAULT_DOMAIN_ID,
+                  image: str = DEFAULT_IMAGE, group: int = 0, window: int = 64,
+                  timeout: float = 10.0, user: str | None = None) -> Path:
+    """Write ``output`` plus ``params/`` and ``out/`` next to it; return the compose file."""
+    check_distributable(scenario)
+    if network not in NETWORKS:
+        raise ConfigError("--network", "", f"is {network!r}", " or ".join(NETWORKS))
+    if not 0 <= domain_id <= MAX_DOMAIN_ID:
+        raise ConfigError("--domain-id", "", f"{domain_id} is not a valid ROS domain id",
+                          f"an integer in 0..{MAX_DOMAIN_ID}")
+    if group < 0:
+        raise ConfigError("--group", "", f"is {group}", "K >= 1, or 0 for one per agent")
+    if user is not None and not re.fullmatch(r"\d+(:\d+)?", user):
+        raise ConfigError("--user", "", f"is {user!r}", "UID or UID:GID, e.g. 1000:1000")
+    processes = len(agent_groups(scenario.m, group)) + 2
+    if network == "host" and processes > MAX_PARTICIPANTS_LIMIT:
+        raise ConfigError("--group", "", f"{processes} containers exceed the "
+                          f"{MAX_PARTICIPANTS_LIMIT} participants localhost discovery reaches",
+                          f"--group {-(-scenario.m // (MAX_PARTICIPANTS_LIMIT - 2))} or more")
+    output = Path(output)
+    params = output.parent / "params"
+    (output.parent / "out").mkdir(parents=True, exist_ok=True)
+    recorder = recorder_parameters(scenario, mode=mode, window=window, timeout=timeout,
+                                   group=group, processes=processes)
+    write_params_files(scenario, params, mode=mode, window=window, timeout=timeout,
+                       recorder=recorder)
+    (params / "scenario.yaml").write_text(scenario.text)
+    (params / "graph.yaml").write_text(scenario.graph_text)
+    write_profile(params / PROFILE_FILENAME, localhost=network == "host")
+    doc = compose_document(scenario, network=network, domain_id=domain_id, image=image,
+                           group=group, user=user)
+    header = (f"# netmrac: scenario {scenario.name} ({scenario.m} agents, {mode}), "
+              f"network {network}, ROS_DOMAIN_ID {domain_id}.\n"
+              f"# Written by scripts/make_compose.py; params/ next to this file. Run:\n"
+              f"#   docker build -f docker/Dockerfile -t {image} .   (in the repository)\n"
+              f"#   docker compose -f {output.name} up\n")
+    output.write_text(header + yaml.safe_dump(doc, sort_keys=False, width=100))
+    return output
+
+
+def main() -> int:
+    parser = ArgumentParser(prog="make_compose.py", description=__doc__.splitlines()[0])
+    parser.add_argument("scenario", help="scenario YAML file")
+    parser.add_argument("--graph", help="graph YAML file replacing the scenario's graph")
+    parser.add_argument("-o", "--output", default="compose/compose.yaml",
+                        help="compose file to write (default compose/compose.yaml)")
+    parser.add_argument("--network", choices=NETWORKS, default="bridge",
+                        help="bridge: own network, SUBNET multicast discovery (default); "
+                             "host: host network, localhost discovery")
+    parser.add_argument("--mode", choices=("sync", "realtime"), default="sync")
+    parser.add_argument("--duration", type=float, help="simulated time T in s")
+    parser.add_argument("--domain-id", type=int, default=DEFAULT_DOMAIN_ID,
+                        help=f"ROS_DOMAIN_ID of every service (default {DEFAULT_DOMAIN_ID})")
+    parser.add_argument("--image", default=DEFAULT_IMAGE,
+                        help=f"image built from docker/Dockerfile (default {DEFAULT_IMAGE})")
+    parser.add_argument("--group", type=int, default=0, metavar="K",
+                        help="K agent nodes per container (default: one container per agent)")
+    parser.add_argument("--user", help="UID[:GID] the containers run as, e.g. "
+                                       "\"$(id -u):$(id -g)\" to own out/ (default: root)")
+    parser.add_argument("--window", type=int, default=64,
+                        help="rounds the leader may run ahead of the recorder (sync)")
+    parser.add_argument("--timeout", type=float, default=10.0,
+                        help="s a sync node waits for a neighbour before failing the run")
+    args = parser.parse_args()
+    scenario = load_scenario(args.scenario, graph=args.graph, duration=args.duration)
+    path = write_compose(scenario, Path(args.output), network=args.network, mode=args.mode,
+                         domain_id=args.domain_id, image=args.image, group=args.group,
+                         window=args.window, timeout=args.timeout, user=args.user)
+    print(f"wrote {path} ({len(yaml.safe_load(path.read_text())['services'])} services) "
+          f"and {path.parent / 'params'}{os.sep}")
+    return 0
+
+
+if __name__ == "__main__":
+    run_cli(main)

@@ -1,0 +1,105 @@
+"""docker/Dockerfile: what it installs and runs, checked without a Docker engine.
+
+The static tests read the Dockerfile. The ``docker_install`` test replays it: every COPY and
+RUN step for real in a directory standing in for the image (container paths rebased), so the
+pip install is the Dockerfile's own command line on a fresh Python 3.11 venv. Then the
+installed image environment starts the entrypoint, imports rclpy and runs a short scenario
+with scripts/launch.py. Not covered: the python:3.11-slim base itself (this host's Python
+3.11 stands in for it) and a real ``docker build``.
+"""
+from __future__ import annotations
+
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from dockerfile_replay import (
+    DOCKERFILE,
+    ROOT,
+    Rebase,
+    exec_form,
+    host_environment,
+    parse_dockerfile,
+    replay,
+)
+
+INSTRUCTIONS = parse_dockerfile()
+
+
+def of(keyword: str) -> list[str]:
+    return [i.args for i in INSTRUCTIONS if i.keyword == keyword]
+
+
+def copied_sources() -> list[str]:
+    return [s.rstrip("/") for args in of("COPY") for s in shlex.split(args)[:-1]]
+
+
+def test_base_image_and_entrypoint() -> None:
+    assert of("FROM") == ["python:3.11-slim"]
+    assert exec_form(of("ENTRYPOINT")[0]) == ["netmrac-entrypoint"]
+    assert "docker/entrypoint.sh /usr/local/bin/netmrac-entrypoint" in of("COPY")
+    assert (ROOT / "docker" / "entrypoint.sh").stat().st_mode & 0o111, "entrypoint not executable"
+
+
+def test_every_python_package_and_the_pins_are_copied_before_the_install() -> None:
+    packages = sorted(p.name for p in ROOT.glob("netmrac_*") if (p / "__init__.py").is_file())
+    sources = copied_sources()
+    assert set(packages) <= set(sources), f"not copied: {set(packages) - set(sources)}"
+    install = next(i for i in INSTRUCTIONS if i.keyword == "RUN" and "pip install" in i.args)
+    before = [s.rstrip("/") for i in INSTRUCTIONS if i.keyword == "COPY" and i.line < install.line
+              for s in shlex.split(i.args)[:-1]]
+    assert {"pyproject.toml", "requirements.lock", *packages} <= set(before)
+    assert {"scripts", "config"} <= set(sources)
+
+
+def test_pip_install_uses_the_lock_file_like_the_makefile() -> None:
+    run = next(args for args in of("RUN") if "pip install" in args)
+    make = next(line for line in (ROOT / "Makefile").read_text().splitlines()
+                if "pip install" in line and "requirements.lock" in line)
+    assert "-c requirements.lock" in make and "-c /tmp/constraints.txt" in run
+    assert "grep -v '^-e ' requirements.lock > /tmp/constraints.txt" in run
+    extras = re.search(r"'\.\[([\w,]+)\]'", run)
+    assert extras and extras.group(1) == "ros"
+    assert "ros" in re.search(r"'\.\[([\w,]+)\]'", make).group(1).split(",")
+    # the filtered lock keeps every pin but the checkout's editable line
+    lock = (ROOT / "requirements.lock").read_text().splitlines()
+    kept = [ln for ln in lock if not ln.startswith("-e ")]
+    assert all("==" in ln for ln in kept if ln.strip() and not ln.startswith("#"))
+
+
+def test_dockerignore_keeps_local_state_out_of_the_context() -> None:
+    ignore = (DOCKERFILE.parent / "Dockerfile.dockerignore").read_text().split()
+    assert {".git", ".venv", "**/__pycache__", "runs"} <= set(ignore)
+
+
+@pytest.mark.docker_install
+def test_replayed_image_installs_and_runs_a_scenario(tmp_path: Path) -> None:
+    image = tmp_path / "image"
+    rebase = Rebase({p: image / p.lstrip("/") for p in ("/opt", "/tmp", "/netmrac", "/usr/local")})
+    for base_dir in ("/tmp", "/usr/local/bin"):     # what python:3.11-slim has already
+        rebase.path(base_dir).mkdir(parents=True)
+    local_bin = rebase.path("/usr/local/bin")
+    (local_bin / "python").symlink_to(sys._base_executable)  # the base image's python3.11
+    env, workdir = replay(INSTRUCTIONS, rebase, host_environment(f"{local_bin}:/usr/bin:/bin"))
+    venv_site = rebase.path("/opt/venv/lib/python3.11/site-packages")
+    entry = exec_form(of("ENTRYPOINT")[0])
+
+    def run(*argv: str, cwd: Path) -> subprocess.CompletedProcess[str]:
+        return subprocess.run([*entry, *argv], cwd=cwd, env=env, capture_output=True, text=True,
+                              timeout=180)
+
+    usage = run(*exec_form(of("CMD")[0]), cwd=workdir)
+    assert usage.returncode == 0 and "launch" in usage.stdout and "agent" in usage.stdout
+    probe = run("python", "-c", "import rclpy, netmrac_agent.node, netmrac_leader.node, "
+                "netmrac_bag.recorder; print(netmrac_agent.node.__file__)",
+                cwd=rebase.path("/netmrac"))
+    assert probe.returncode == 0, probe.stderr
+    assert Path(probe.stdout.strip()).is_relative_to(venv_site)
+    out = rebase.path("/tmp") / "runs"
+    done = run("launch", "config/scenarios/paper_m1.yaml", "--duration", "0.05", "--out",
+               str(out), cwd=workdir)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    assert "bag:" in done.stdout and list(out.glob("*/bag/metadata.yaml"))

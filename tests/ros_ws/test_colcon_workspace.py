@@ -1,0 +1,222 @@
+"""ros_ws/: colcon builds the ``netmrac`` ament_python package and its executables run the nodes.
+
+colcon-core and colcon-ros (pinned with hashes in colcon-requirements.txt) are installed with
+``pip --no-deps --target`` into a cache directory and run on the project interpreter, so
+the build uses the project venv's setuptools and the executables its rclpy. The build is
+checked the way ``ros2 run netmrac agent`` finds it (ament index prefix + ``lib/netmrac/``),
+and a one-agent scenario runs from the installed recorder, agent and leader executables.
+Not covered: a real ROS 2 Jazzy installation (Python 3.12 with apt's numpy/scipy) and the
+``ros2`` CLI itself, neither of which exists here.
+"""
+from __future__ import annotations
+
+import filecmp
+import hashlib
+import importlib.util
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import tomllib
+import xml.etree.ElementTree as ET
+from configparser import ConfigParser
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGE_SRC = ROOT / "ros_ws" / "src" / "netmrac"
+PINS = Path(__file__).with_name("colcon-requirements.txt")
+EXECUTABLES = {"agent": "netmrac_agent.node:main", "leader": "netmrac_leader.node:main",
+               "recorder": "netmrac_bag.recorder:main", "replay": "netmrac_analysis.replay:main"}
+REQUIRED_DEPENDS = {"rclpy", "std_msgs", "sensor_msgs", "rosgraph_msgs", "python3-numpy",
+                    "python3-scipy", "python3-yaml"}
+
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("rclpy") is None,
+                                reason="needs rclpy (the [ros] extra)")
+
+
+def repo_packages() -> list[str]:
+    return sorted(p.name for p in ROOT.glob("netmrac_*") if (p / "__init__.py").is_file())
+
+
+@pytest.fixture(scope="module")
+def colcon() -> Path:
+    """A pinned install of colcon (on PYTHONPATH when it runs: setup.py imports it too).
+
+    Kept in ~/.cache/netmrac-tests/colcon-<hash of the pins> so only the first run downloads.
+    """
+    digest = hashlib.sha256(PINS.read_bytes()).hexdigest()[:16]
+    cache = Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "netmrac-tests"
+    target = cache / f"colcon-{digest}"
+    if not (target / "colcon_core").is_dir():
+        cache.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(prefix=".colcon-", dir=cache))
+        done = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
+                               "--require-hashes", "--target", str(staging), "-r", str(PINS)],
+                              capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stdout + done.stderr
+        try:
+            staging.rename(target)          # atomic; a parallel worker may have won the race
+        except OSError:
+            shutil.rmtree(staging)
+    return target
+
+
+def build(colcon: Path, base: Path, *options: str) -> Path:
+    """``colcon build --base-paths ros_ws/src`` into ``base``; returns the install base."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("COLCON_", "AMENT_"))}
+    env["COLCON_HOME"] = str(base / "colcon-home")     # no user defaults or mixins
+    env["PYTHONPATH"] = str(colcon)
+    command = [sys.executable, "-c", "import sys; from colcon_core.command import main; "
+               "sys.exit(main())"]
+    done = subprocess.run([*command, "--log-base", str(base / "log"), "build", "--base-paths",
+                           str(ROOT / "ros_ws" / "src"), "--build-base", str(base / "build"),
+                           "--install-base", str(base / "install"), "--event-handlers",
+                           "console_direct-", *options], cwd=base, env=env,
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stdout[-4000:] + done.stderr[-4000:]
+    assert "Finished <<< netmrac" in done.stdout
+    return base / "install"
+
+
+def sourced(install: Path, base: dict[str, str] | None = None) -> dict[str, str]:
+    """The environment after ``. install/setup.sh`` (what a user does before ``ros2 run``)."""
+    done = subprocess.run(["sh", "-c", f'. "{install}/setup.sh" && env -0'],
+                          env=dict(os.environ if base is None else base), capture_output=True,
+                          timeout=60, check=True)
+    return dict(item.split("=", 1) for item in done.stdout.decode().split("\0") if "=" in item)
+
+
+def ros2_run(env: dict[str, str], package: str, executable: str) -> str:
+    """Where ``ros2 run PACKAGE EXECUTABLE`` finds the program: <prefix>/lib/<package>/."""
+    code = ("from ament_index_python.packages import get_package_prefix; "
+            f"print(get_package_prefix({package!r}))")
+    done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                          text=True, timeout=60, cwd="/")
+    assert done.returncode == 0, done.stderr
+    path = Path(done.stdout.strip()) / "lib" / package / executable
+    assert os.access(path, os.X_OK), f"{path} is not an executable"
+    return str(path)
+
+
+@pytest.fixture(scope="module")
+def install(colcon, tmp_path_factory) -> Path:
+    return build(colcon, tmp_path_factory.mktemp("ws"))
+
+
+def test_manifest_is_format_3_ament_python_with_the_runtime_depends() -> None:
+    root = ET.parse(PACKAGE_SRC / "package.xml").getroot()
+    assert root.get("format") == "3" and root.findtext("name") == "netmrac"
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert root.findtext("version") == project["version"]
+    assert root.findtext("export/build_type") == "ament_python"
+    depends = {e.text for e in root if e.tag in ("depend", "exec_depend")}
+    assert REQUIRED_DEPENDS <= depends
+    assert (PACKAGE_SRC / "resource" / "netmrac").is_file()
+    cfg = ConfigParser()
+    cfg.read(PACKAGE_SRC / "setup.cfg")
+    assert cfg["develop"]["script_dir"] == cfg["install"]["install_scripts"] == "$base/lib/netmrac"
+
+
+def test_python_packages_are_symlinks_to_the_repository_code() -> None:
+    links = sorted(p.name for p in PACKAGE_SRC.iterdir() if p.name.startswith("netmrac_"))
+    assert links == repo_packages(), "ros_ws/src/netmrac must link every netmrac_* package"
+    for name in [*links, "config"]:
+        link = PACKAGE_SRC / name
+        assert link.is_symlink() and not os.path.isabs(os.readlink(link)), name
+        assert link.resolve() == (ROOT / name).resolve()
+
+
+def test_build_installs_the_same_code_and_the_executables(install: Path) -> None:
+    prefix = install / "netmrac"
+    assert (prefix / "share/ament_index/resource_index/packages/netmrac").is_file()
+    assert (prefix / "share/netmrac/package.xml").read_text() == \
+        (PACKAGE_SRC / "package.xml").read_text()
+    assert (prefix / "share/netmrac/config/scenarios/default.yaml").is_file()
+    assert sorted(p.name for p in (prefix / "lib/netmrac").iterdir()) == sorted(EXECUTABLES)
+    site = prefix / "lib/python3.11/site-packages"
+    for name in repo_packages():
+        sources = sorted(p.relative_to(ROOT / name) for p in (ROOT / name).rglob("*.py"))
+        _, mismatch, missing = filecmp.cmpfiles(ROOT / name, site / name, sources, shallow=False)
+        assert not mismatch and not missing, (name, mismatch, missing)
+    entry_points = next(site.glob("netmrac-*.egg-info")) / "entry_points.txt"
+    cfg = ConfigParser()
+    cfg.read(entry_points)
+    assert dict(cfg["console_scripts"]) == EXECUTABLES
+
+
+def test_ros2_run_finds_the_executables_and_they_use_the_installed_code(install: Path) -> None:
+    env = sourced(install)
+    agent = ros2_run(env, "netmrac", "agent")
+    assert agent == str(install / "netmrac/lib/netmrac/agent")
+    done = subprocess.run([agent, "--help"], env=env, capture_output=True, text=True,
+                          timeout=60, cwd="/")
+    assert done.returncode == 0 and "--agents" in done.stdout, done.stderr
+    where = subprocess.run([sys.executable, "-c", "import netmrac_agent.node as m; "
+                            "print(m.__file__)"], env=env, capture_output=True, text=True,
+                           timeout=60, cwd="/")
+    assert Path(where.stdout.strip()).is_relative_to(install), where.stderr
+    if importlib.util.find_spec("netmrac_analysis.replay") is not None:
+        replay = subprocess.run([ros2_run(env, "netmrac", "replay"), "--help"], env=env,
+                                capture_output=True, text=True, timeout=60, cwd="/")
+        assert replay.returncode == 0 and "bag" in replay.stdout, replay.stderr
+
+
+def test_installed_nodes_run_a_scenario(install: Path, tmp_path: Path, scenario_file) -> None:
+    """recorder, agent and leader from lib/netmrac/ on a private domain: a complete bag."""
+    from netmrac_analysis.bag_trajectory import load_run
+    from netmrac_graph.scenario import load_scenario
+    from netmrac_launch import (ChildSpec, Supervisor, child_environment, cleanup_shm,
+                                reserve_domain, snapshot_shm)
+    from netmrac_launch.params_files import write_params_files
+    from netmrac_wire import run_topics
+
+    scenario = load_scenario(scenario_file("paper_m1", timing={"duration": 0.05}))
+    bag = tmp_path / "bag"
+    (tmp_path / "scenario.yaml").write_text(scenario.text)
+    (tmp_path / "graph.yaml").write_text(scenario.graph_text)
+    recorder = {"bag.path": str(bag), "topics": run_topics(scenario.m, False),
+                "timing.delta": scenario.timing.delta, "timing.rounds": scenario.timing.rounds,
+                "mode": "sync", "run.scenario_file": str(tmp_path / "scenario.yaml"),
+                "run.graph_file": str(tmp_path / "graph.yaml"),
+                "run.info_json": json.dumps({"scenario": scenario.name, "mode": "sync"}),
+                "sync.window": 64, "sync.timeout": 10.0}
+    files = write_params_files(scenario, tmp_path / "params", mode="sync", window=64,
+                               timeout=10.0, recorder=recorder)
+    shm_before = snapshot_shm()
+    with reserve_domain() as domain:
+        env = sourced(install, child_environment(domain.domain_id, log_dir=tmp_path / "ros-log"))
+        argv = {name: [ros2_run(env, "netmrac", name)] for name in ("recorder", "agent", "leader")}
+        specs = [ChildSpec("recorder", argv["recorder"] + ["--ros-args", "--params-file",
+                                                           str(files["recorder"])], env),
+                 ChildSpec("agent_1", argv["agent"] + ["--agents", "1", "--ros-args",
+                                                       "--params-file", str(files["agents"])],
+                           env),
+                 ChildSpec("leader", argv["leader"] + ["--ros-args", "--params-file",
+                                                       str(files["leader"])], env)]
+        with Supervisor(tmp_path / "logs", pass_fds=[domain.fileno()]) as sup:
+            sup.start_many(specs)
+            finished = sup.wait_all(timeout=90)
+            codes = {name: sup.returncode(name) for name in sup.names()}
+            output = {name: sup.output(name) for name in sup.names()}
+            sup.stop()
+    cleanup_shm(shm_before)
+    assert finished and codes == {"recorder": 0, "agent_1": 0, "leader": 0}, output
+    assert "READY agent_1" in output["agent_1"] and "READY recorder" in output["recorder"]
+    trajectory = load_run(bag).trajectory
+    assert len(trajectory.t) == scenario.timing.rounds + 1
+
+
+def test_symlink_install_runs_the_repository_files(colcon, tmp_path: Path) -> None:
+    install = build(colcon, tmp_path, "--symlink-install")
+    env = sourced(install)
+    where = subprocess.run([sys.executable, "-c", "import netmrac_agent.node as m; "
+                            "print(m.__file__)"], env=env, capture_output=True, text=True,
+                           timeout=60, cwd="/")
+    assert Path(where.stdout.strip()).resolve() == (ROOT / "netmrac_agent/node.py").resolve()
+    done = subprocess.run([ros2_run(env, "netmrac", "agent"), "--help"], env=env,
+                          capture_output=True, text=True, timeout=60, cwd="/")
+    assert done.returncode == 0 and "--agents" in done.stdout, done.stderr
