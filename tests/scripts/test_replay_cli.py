@@ -1,0 +1,126 @@
+"""scripts/replay.py publishing a bag to a subscriber in another process (real rclpy, own domain).
+
+The listener (tests/netmrac_analysis/replay_listener.py) subscribes raw and writes what arrived;
+every message must arrive on its topic in recorded order with the recorded bytes.
+"""
+from __future__ import annotations
+
+import importlib.util
+import json
+import runpy
+import sys
+from pathlib import Path
+
+import pytest
+
+import netmrac_bag
+from netmrac_analysis.synthetic import write_bag_from_trajectory
+from netmrac_graph.scenario import load_scenario
+from netmrac_launch import (ChildSpec, Supervisor, child_environment, cleanup_shm,
+                            reserve_domain, snapshot_shm)
+from netmrac_sim.network import simulate
+
+pytestmark = pytest.mark.skipif(importlib.util.find_spec("rclpy") is None,
+                                reason="needs rclpy (the [ros] extra)")
+
+ROOT = Path(__file__).resolve().parents[2]
+LISTENER = ROOT / "tests" / "netmrac_analysis" / "replay_listener.py"
+REPLAY = ROOT / "scripts" / "replay.py"
+
+
+@pytest.fixture(scope="module")
+def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """default.yaml on star_3 for 0.2 s as the nodes publish it: 41 rounds x 9 topics."""
+    scenario = load_scenario(ROOT / "config/scenarios/default.yaml",
+                             graph=ROOT / "config/graphs/star_3.yaml", duration=0.2)
+    return write_bag_from_trajectory(simulate(scenario), scenario,
+                                     tmp_path_factory.mktemp("replay") / "bag")
+
+
+def recorded(bag: Path, topics: list[str]) -> dict[str, list[str]]:
+    out: dict[str, list[str]] = {t: [] for t in topics}
+    for m in netmrac_bag.read_raw(bag, topics):
+        out[m.topic].append(bytes(m.data).hex())
+    return out
+
+
+def replay_to_listener(tmp_path: Path, bag: Path, expected: dict[str, int], replay_args: list,
+                       sim_time: bool = False) -> tuple[dict, list[str]]:
+    """Run listener and replay in a reserved domain; return what arrived and replay's output."""
+    shm_before = snapshot_shm()
+    got = tmp_path / "got.json"
+    py = sys.executable
+    listener = [py, str(LISTENER), str(got), json.dumps(expected)] + (
+        ["--sim-time"] if sim_time else [])
+    with reserve_domain() as domain:
+        env = child_environment(domain.domain_id, log_dir=tmp_path / "ros-log")
+        with Supervisor(tmp_path / "logs", pass_fds=[domain.fileno()]) as sup:
+            sup.start_many([ChildSpec("listener", listener, env, "READY", 60)])
+            sup.start("replay", [py, str(REPLAY), str(bag), "--wait-subscribers", "1",
+                                 *map(str, replay_args)], env)
+            exited = set()
+            for _ in range(2):
+                exited |= set(sup.wait_for_exit(set(sup.names()) - {n for n, _ in exited},
+                                                timeout=120))
+            output = sup.output("replay")
+            codes = dict(exited)
+            sup.stop()
+    cleanup_shm(shm_before)
+    assert codes == {"listener": 0, "replay": 0}, output + sup.output("listener")
+    return json.loads(got.read_text()), output
+
+
+def test_every_message_arrives_in_order_with_the_recorded_bytes(tmp_path: Path, bag: Path):
+    topics = list(netmrac_bag.read_topics(bag))
+    expected = recorded(bag, topics)
+    rate = 0.5
+    got, output = replay_to_listener(tmp_path, bag, {t: len(v) for t, v in expected.items()},
+                                     ["--rate", rate])
+    assert got["messages"] == expected
+    assert any("published 369 messages" in line for line in output)
+    # recorded timing: the log times span 0.2 s, so at half speed the arrivals span ~0.4 s
+    log = [m.log_time_ns for m in netmrac_bag.read_raw(bag)]
+    arrivals = [t for times in got["arrivals"].values() for t in times]
+    assert max(arrivals) - min(arrivals) >= 0.8 * (log[-1] - log[0]) / 1e9 / rate
+
+
+def test_clock_from_the_stamps_drives_a_sim_time_node(tmp_path: Path, bag: Path):
+    topics = ["/leader/y", "/agent_2/state"]
+    expected = recorded(bag, topics + ["/clock"])   # the clock made from stamps = recorded one
+    got, _ = replay_to_listener(tmp_path, bag, {t: len(v) for t, v in expected.items()},
+                                ["--rate", 4, "--clock", "--topics", *topics], sim_time=True)
+    assert got["messages"] == expected
+    assert got["now_ns"] == 200_000_000                 # the node's clock is the last stamp
+
+
+def test_no_subscriber_in_time_is_exit_1(tmp_path: Path, bag: Path):
+    import subprocess
+
+    with reserve_domain() as domain:
+        env = child_environment(domain.domain_id, log_dir=tmp_path / "ros-log")
+        res = subprocess.run([sys.executable, str(REPLAY), str(bag), "--wait-subscribers", "1",
+                              "--wait-timeout", "1", "--topics", "/leader/r"], env=env,
+                             capture_output=True, text=True, timeout=60)
+    assert res.returncode == 1, res.stdout + res.stderr
+    assert "not 1 subscriber(s) within 1 s on /leader/r (0/1)" in res.stderr
+
+
+@pytest.mark.parametrize("args, phrase", [
+    (["{missing}"], "does not exist"),
+    (["{bag}", "--rate", "0"], "--rate"),
+    (["{bag}", "--rate", "fast"], "--rate"),
+    (["{bag}", "--topics", "/nope"], "/nope: is not a topic of this bag"),
+    (["{bag}", "--clock", "--topics", "/clock"], "selects no topic"),
+    (["{bag}", "--domain-id", "999"], "not a valid ROS domain id"),
+    (["{bag}", "--wait-subscribers", "-1"], "--wait-subscribers"),
+    (["{bag}", "--bogus"], "unrecognized arguments"),
+])
+def test_bad_input_is_one_line_and_exit_2(tmp_path: Path, bag: Path, capsys, monkeypatch,
+                                         args: list[str], phrase: str):
+    argv = [a.format(bag=bag, missing=tmp_path / "missing") for a in args]
+    monkeypatch.setattr(sys, "argv", ["replay.py", *argv])
+    with pytest.raises(SystemExit) as done:
+        runpy.run_path(str(REPLAY), run_name="__main__")
+    err = capsys.readouterr().err
+    assert done.value.code == 2, err
+    assert phrase in err and len(err.strip().splitlines()) == 1 and err.startswith("error: ")
