@@ -12,20 +12,20 @@ records how old it was (``age_<j>``) and how many deadlines were missed.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import String
+from std_msgs.msg import Float64, String
 
-from netmrac_graph.errors import ConfigError
-from netmrac_wire import (LEADER_R, LEADER_Y, READY, agent_e, agent_node, agent_state,
-                          agent_y)
+from netmrac_graph.cli import ArgumentParser
+from netmrac_graph.errors import ConfigError, run_cli
+from netmrac_wire import (LEADER_R, LEADER_Y, READY, START, agent_e, agent_node,
+                          agent_state, agent_y)
 from netmrac_wire.codec import SampleCodec, SampleDecoder, stamp_ns
-from netmrac_wire.node_tools import (NodeFailure, matched, missing_matches, parameters_of,
-                                     run_nodes, wait_acked)
+from netmrac_wire.node_tools import (NodeFailure, check_ros_args, matched, missing_matches,
+                                     parameters_of, run_nodes, wait_acked)
 from netmrac_wire.qos import data_qos, latched_qos
 
 from .core import AgentCore, sample_names
@@ -68,6 +68,8 @@ class AgentNode(Node):
             self.pub_e = self.create_publisher(JointState, agent_e(agent_id), qos)
             self.expected.append((self.pub_e, len(cfg.in_weights) + 1))
         self.pub_ready = self.create_publisher(String, READY, latched_qos())
+        if self.realtime:
+            self.create_subscription(Float64, START, self._on_start, latched_qos(1))
         # subscriptions: exactly what the control law needs
         self.decoders = {}
         self.subs = [self._subscribe(LEADER_R, "r", qos)]
@@ -123,8 +125,6 @@ class AgentNode(Node):
         value = self.decoders[key].value(data)
         if self.realtime:
             self.latest[key] = (k, value)
-            if key == "r" and self.tick_timer is None:
-                self._start_realtime()
             return
         if k < self.core.round:
             return            # a duplicate of a round already taken (cannot happen with DDS)
@@ -170,10 +170,13 @@ class AgentNode(Node):
                               "or timing.dt")
 
     # -- realtime -------------------------------------------------------------------------
-    def _start_realtime(self):
-        self.t0_wall = time.monotonic()
-        self.tick_timer = self.create_timer(self.cfg.delta, self._tick)
-        self._tick()
+    def _on_start(self, msg):
+        """Realtime: every node counts rounds from the leader's wall-clock start, so a node
+        that was late (or starved) catches up instead of running behind its neighbours."""
+        if self.tick_timer is None:
+            self.t0_wall = time.monotonic() - (time.time() - msg.data)
+            self.tick_timer = self.create_timer(self.cfg.delta, self._tick)
+            self._tick()
 
     def _tick(self):
         """Take every round that is due by the wall clock; a round taken late is a miss."""
@@ -250,12 +253,14 @@ def main(argv=None) -> None:
     argv = sys.argv if argv is None else argv
     from rclpy.utilities import remove_ros_args
 
-    parser = argparse.ArgumentParser(prog="netmrac agent", description=__doc__.splitlines()[0])
+    check_ros_args(argv)      # a bad params file: one line naming it, exit 2
+    parser = ArgumentParser(prog="netmrac agent", description=__doc__.splitlines()[0])
     parser.add_argument("--agents", required=True, help="agent ids hosted by this process")
     args = parser.parse_args(remove_ros_args(argv)[1:])
     ids = parse_ids(args.agents)
-    run_nodes(lambda: [AgentNode(i) for i in ids], args=argv)
+    run_nodes(lambda: [AgentNode(i) for i in ids], args=argv,
+              names=[agent_node(i) for i in ids])
 
 
 if __name__ == "__main__":
-    main()
+    run_cli(main)

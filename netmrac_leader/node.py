@@ -14,9 +14,9 @@ import time
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Int64, String
+from std_msgs.msg import Float64, Int64, String
 
-from netmrac_wire import CLOCK, LEADER_R, LEADER_Y, PROGRESS, READY
+from netmrac_wire import CLOCK, LEADER_R, LEADER_Y, PROGRESS, READY, START
 from netmrac_wire.codec import SampleCodec, split_ns
 from netmrac_wire.node_tools import (NodeFailure, matched, missing_matches, parameters_of,
                                      run_nodes, wait_acked)
@@ -41,6 +41,7 @@ class LeaderNode(Node):
         self.pub_r = self.create_publisher(JointState, LEADER_R, qos)
         self.pub_y = self.create_publisher(JointState, LEADER_Y, qos)
         self.pub_clock = self.create_publisher(Clock, CLOCK, qos)
+        self.pub_start = self.create_publisher(Float64, START, latched_qos(1))
         self.codec_r = SampleCodec("leader", ["r"])
         self.codec_y = SampleCodec("leader", ["y"])
         self.ready: set[str] = set()
@@ -90,6 +91,7 @@ class LeaderNode(Node):
             self._publish_allowed()
             self.timer = self.create_timer(0.5, self._watch)
         else:
+            self.pub_start.publish(Float64(data=time.time() - (time.monotonic() - self.t_start)))
             self.timer = self.create_timer(self.cfg.delta, self._publish_due)
             self._publish_due()
 
@@ -146,7 +148,7 @@ class LeaderNode(Node):
 
 
 def main(argv=None) -> None:
-    run_nodes(lambda: [LeaderNode()], args=argv)
+    run_nodes(lambda: [LeaderNode()], args=argv, names=["leader"])
 
 
 if __name__ == "__main__":

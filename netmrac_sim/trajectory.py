@@ -51,7 +51,14 @@ class Trajectory:
             keep &= self.t >= t0 - 1e-12
         if t1 is not None:
             keep &= self.t <= t1 + 1e-12
-        cut = {k: v[keep] for k, v in self.extra.items()}
+        cut = {k: _cut(v, keep) for k, v in self.extra.items()}
         return Trajectory(self.t[keep], self.r[keep], self.y_leader[keep], self.y[keep],
                           self.e[keep], self.u[keep], self.theta[keep], self.agent_ids,
                           self.layers, dict(self.meta), cut)
+
+
+def _cut(value, keep):
+    """Select samples of an extra signal: an array, or a nested dict of arrays (ages)."""
+    if isinstance(value, dict):
+        return {k: _cut(v, keep) for k, v in value.items()}
+    return value[keep]

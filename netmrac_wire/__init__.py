@@ -13,6 +13,7 @@ Foxglove or PlotJuggler (``/agent_3/state/theta_0`` ...).
     /clock           rosgraph_msgs/Clock   simulation time (sync mode)
     /netmrac/ready   std_msgs/String       node name, once matched (transient local)
     /netmrac/progress std_msgs/Int64       last round the recorder holds completely
+    /netmrac/start   std_msgs/Float64      wall-clock start (s since the epoch), realtime mode
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ LEADER_Y = "/leader/y"
 CLOCK = "/clock"
 READY = "/netmrac/ready"
 PROGRESS = "/netmrac/progress"
+START = "/netmrac/start"
 JOINT_STATE = "sensor_msgs/msg/JointState"
 
 
