@@ -121,7 +121,8 @@ class Fields:
     def integer(self, key: str, default: Any = ..., *, low: int | None = None) -> int:
         value = self.raw(key, default)
         if isinstance(value, bool) or not isinstance(value, int):
-            raise self.error(key, f"must be an integer, got {_kind(value)}")
+            raise self.error(key, f"must be an integer, got {_kind(value)}",
+                             "an integer" + (f" >= {low}" if low is not None else ""))
         if low is not None and value < low:
             raise self.error(key, f"is {value}", f"an integer >= {low}")
         return value
@@ -129,7 +130,8 @@ class Fields:
     def text(self, key: str, default: Any = ..., *, choices: Iterable[str] | None = None) -> str:
         value = self.raw(key, default)
         if not isinstance(value, str):
-            raise self.error(key, f"must be text, got {_kind(value)}")
+            raise self.error(key, f"must be text, got {_kind(value)}",
+                             " | ".join(choices) if choices is not None else "text")
         if choices is not None and value not in tuple(choices):
             raise self.error(key, f"is {value!r}", " | ".join(choices))
         return value
@@ -142,16 +144,17 @@ class Fields:
 def check_number(value: Any, source: str, field: str, *, low: float | None = None,
                  high: float | None = None, low_open: bool = False) -> float:
     """Return ``value`` as float when it is a finite number within the bounds, else raise."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise ConfigError(source, field, f"must be a number, got {_kind(value)}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise ConfigError(source, field, f"is {value}", "a finite number")
     bounds = []
     if low is not None:
         bounds.append(f"{'>' if low_open else '>='} {low:g}")
     if high is not None:
         bounds.append(f"<= {high:g}")
+    wanted = "a finite number" + (" " + " and ".join(bounds) if bounds else "")
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(source, field, f"must be a number, got {_kind(value)}", wanted)
+    value = float(value)
+    if not math.isfinite(value):
+        raise ConfigError(source, field, f"is {value}", wanted)
     if (low is not None and (value < low or (low_open and value == low))) or (
             high is not None and value > high):
         raise ConfigError(source, field, f"is {value:g}", "a number " + " and ".join(bounds))
@@ -162,7 +165,7 @@ def check_numbers(value: Any, source: str, field: str, *, min_len: int = 1) -> l
     """A list of at least ``min_len`` finite numbers."""
     if not isinstance(value, list) or len(value) < min_len:
         raise ConfigError(source, field, f"must be a list of at least {min_len} numbers, got "
-                          f"{_kind(value)}")
+                          f"{_kind(value)}", f"[n1, n2, ...] with at least {min_len} numbers")
     return [check_number(v, source, f"{field}[{k}]") for k, v in enumerate(value)]
 
 

@@ -64,6 +64,13 @@ def leader_parameters(scenario, ready_nodes: list[str], *, mode: str = "sync",
     }
 
 
+KNOWN_KEYS = frozenset((
+    "mode", "ready_nodes", "leader.num", "leader.den", "reference.kind", "reference.amplitude",
+    "reference.offset", "reference.start", "reference.period", "reference.amplitudes",
+    "reference.frequencies_hz", "reference.phases", "timing.dt", "timing.delta",
+    "timing.rounds", "r_subscribers", "y_subscribers", "sync.window", "sync.timeout"))
+
+
 def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader") -> LeaderConfig:
     def get(key):
         if key not in params:
@@ -79,6 +86,10 @@ def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader
             raise ConfigError(source, key, f"is {v!r}", f"an integer >= {low}")
         return v
 
+    unknown = sorted(set(params) - KNOWN_KEYS)
+    if unknown:
+        raise ConfigError(source, unknown[0], "is not a known parameter",
+                          ", ".join(sorted(KNOWN_KEYS)))
     mode = get("mode")
     if mode not in MODES:
         raise ConfigError(source, "mode", f"is {mode!r}", " | ".join(MODES))

@@ -6,10 +6,16 @@ import sys
 import time
 from typing import Callable, Iterable
 
-from netmrac_graph.errors import NetmracError
+from netmrac_graph.errors import ConfigError, NetmracError
 
 
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
+CREATED_LINE = "netmrac: created"
+"""Printed by :func:`run_nodes` once every node of the process exists (the launcher's sign
+that the process got past DDS participant creation, where a start-up deadlock would hang)."""
+HANG_VARIABLE = "NETMRAC_TEST_HANG_AT_START"
+"""Test hook: ``agent_2`` (or ``agent_2:1``, only on the first start attempt; several comma
+separated) makes that node's process sleep forever before creating its node."""
 
 
 def parameters_of(node) -> dict:
@@ -38,13 +44,81 @@ class NodeFailure(NetmracError):
     exit_code = 3
 
 
+PARAMS_FORMAT = ("a ROS 2 params file: <node name>: {ros__parameters: {name: value, ...}}, "
+                 "arrays of one type")
+
+
+def params_files(argv) -> list[str]:
+    """The ``--params-file FILE`` arguments after ``--ros-args`` in ``argv``."""
+    argv = list(sys.argv if argv is None else argv)
+    files, ros = [], False
+    for k, arg in enumerate(argv):
+        if arg == "--ros-args":
+            ros = True
+        elif arg == "--" and ros:
+            ros = False
+        elif ros and arg == "--params-file" and k + 1 < len(argv):
+            files.append(argv[k + 1])
+    return files
+
+
+def check_ros_args(argv) -> None:
+    """Reject a missing, unparsable or non-ROS params file with one ConfigError line.
+
+    rcl would raise RCLInvalidROSArgsError with a traceback; this names the file, the line
+    (through netmrac's strict YAML reader, which also rejects duplicate keys) and what a params
+    file must look like. Also runs rcl's own parser, whose extra rules (one type per array) are
+    reported the same way.
+    """
+    from netmrac_graph.yamlfile import read_yaml
+
+    argv = list(sys.argv if argv is None else argv)
+    for path in params_files(argv):
+        data, _ = read_yaml(path, "ROS params")
+        if not isinstance(data, dict) or not all(
+                isinstance(sec, dict) and isinstance(sec.get("ros__parameters"), dict)
+                for sec in data.values()):
+            raise ConfigError(path, "(top level)", "is not a ROS 2 params file", PARAMS_FORMAT)
+    from rclpy.utilities import remove_ros_args
+    try:
+        remove_ros_args(argv)
+    except Exception as exc:  # noqa: BLE001 - RCLInvalidROSArgsError and friends
+        text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        text = text.split(", at /")[0].replace("Failed to parse ROS arguments: ", "")
+        where = ", ".join(params_files(argv)) or "--ros-args"
+        raise ConfigError(where, "", f"rejected by ROS: {text}", PARAMS_FORMAT) from None
+
+
+def _with_params_file(exc: NetmracError, argv) -> str:
+    """The message of ``exc``, prefixed with the params file(s) when it is about ROS params."""
+    text = str(exc)
+    if isinstance(exc, ConfigError) and exc.source.startswith("ros-params"):
+        files = params_files(argv)
+        if files:
+            text = f"{', '.join(files)}: {text}"
+    return text
+
+
 def spin_until(executor, done: Callable[[], bool], timeout_sec: float = 0.1) -> None:
     """Spin ``executor`` until ``done()``."""
     while not done():
         executor.spin_once(timeout_sec=timeout_sec)
 
 
-def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac") -> None:
+def hang_if_requested(names) -> None:
+    """The :data:`HANG_VARIABLE` test hook: emulate a node stuck at start-up (see there)."""
+    import os
+
+    attempt = int(os.environ.get("NETMRAC_ATTEMPT", "1") or 1)
+    for item in filter(None, os.environ.get(HANG_VARIABLE, "").split(",")):
+        who, _, upto = item.strip().partition(":")
+        if who in names and (not upto or attempt <= int(upto)):
+            while True:
+                time.sleep(3600)
+
+
+def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac",
+              names=()) -> None:
     """rclpy.init, build nodes, spin them single-threaded until all are finished, shut down.
 
     Each node has ``finished`` (bool) and may raise :class:`NodeFailure` or ConfigError from a
@@ -61,9 +135,16 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         RCLError = RuntimeError
     code = 0
     nodes: list = []
+    try:
+        check_ros_args(args)
+    except NetmracError as exc:
+        print(f"error: {exc}", file=sys.stderr, flush=True)
+        sys.exit(exc.exit_code)
     rclpy.init(args=args)
     try:
+        hang_if_requested(names)      # test hook (HANG_VARIABLE); no-op otherwise
         nodes = make_nodes()
+        print(f"{CREATED_LINE} {', '.join(n.get_name() for n in nodes)}", flush=True)
         finished = lambda: all(n.finished for n in nodes)  # noqa: E731
         if os.environ.get("NETMRAC_EXECUTOR") == "single":
             executor = SingleThreadedExecutor()
@@ -81,7 +162,7 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
                 node.flush()
             except Exception:  # noqa: BLE001 - reporting the failure matters more
                 pass
-        print(f"error: {exc}", file=sys.stderr, flush=True)
+        print(f"error: {_with_params_file(exc, args)}", file=sys.stderr, flush=True)
         code = exc.exit_code
     except (KeyboardInterrupt, ExternalShutdownException, RCLError):
         code = 130
