@@ -3,11 +3,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import json
+
 import yaml
 
 from netmrac_agent.params import agent_parameters, without_empty_lists
 from netmrac_leader.params import leader_parameters
-from netmrac_wire import agent_node
+from netmrac_sim.network import run_metadata
+from netmrac_wire import agent_node, run_topics
 
 
 def _dump(sections: dict[str, dict]) -> str:
@@ -30,3 +33,16 @@ def write_params_files(scenario, params_dir: Path, *, mode: str, window: int, ti
         scenario, ready, mode=mode, window=window, timeout=timeout)}))
     paths["recorder"].write_text(_dump({"recorder": recorder}))
     return paths
+
+
+def recorder_parameters(scenario, *, bag_path: str, scenario_file: str, graph_file: str,
+                        mode: str, window: int, timeout: float, group: int,
+                        processes: int) -> dict:
+    """The recorder's ros__parameters: its topics, the run files and run info for the bag."""
+    info = {**run_metadata(scenario, mode), "group": group, "processes": processes}
+    return {"bag.path": bag_path,
+            "topics": run_topics(scenario.m, scenario.error_form == "laplacian",
+                                 clock=mode == "sync"),
+            "timing.delta": scenario.timing.delta, "timing.rounds": scenario.timing.rounds,
+            "mode": mode, "run.scenario_file": scenario_file, "run.graph_file": graph_file,
+            "run.info_json": json.dumps(info), "sync.window": window, "sync.timeout": timeout}

@@ -14,7 +14,6 @@ generated files are relative. Build the image first (docker/Dockerfile), then
 """
 from __future__ import annotations
 
-import json
 import os
 import re
 from pathlib import Path
@@ -28,9 +27,9 @@ from netmrac_graph.scenario import Scenario, load_scenario
 from netmrac_launch.environment import (DISCOVERY_RANGES, MAX_DOMAIN_ID, PROFILE_FILENAME,
                                         RMW_IMPLEMENTATION)
 from netmrac_launch.fastdds import MAX_PARTICIPANTS_LIMIT, write_profile
-from netmrac_launch.params_files import write_params_files
+from netmrac_launch.params_files import recorder_parameters, write_params_files
 from netmrac_launch.run import agent_groups, check_distributable
-from netmrac_wire import agent_node, run_topics
+from netmrac_wire import agent_node
 
 NETWORKS = ("bridge", "host")
 DEFAULT_DOMAIN_ID = 42
@@ -38,23 +37,6 @@ DEFAULT_DOMAIN_ID = 42
 DEFAULT_IMAGE = "netmrac:latest"
 WORKDIR = "/netmrac"
 """Working directory of every container; ./params and ./out are mounted below it."""
-
-
-def recorder_parameters(scenario: Scenario, *, mode: str, window: int, timeout: float,
-                        group: int, processes: int) -> dict[str, Any]:
-    """The recorder's ros__parameters, as netmrac_launch.run builds them, with relative paths."""
-    info = {"scenario": scenario.name, "graph": scenario.graph.name, "mode": mode,
-            "m": scenario.m, "dt": scenario.timing.dt, "delta": scenario.timing.delta,
-            "duration": scenario.timing.duration, "rounds": scenario.timing.rounds,
-            "tuner": scenario.tuner.kind, "error_form": scenario.error_form,
-            "group": group, "processes": processes}
-    return {"bag.path": "out/bag",
-            "topics": run_topics(scenario.m, scenario.error_form == "laplacian",
-                                 clock=mode == "sync"),
-            "timing.delta": scenario.timing.delta, "timing.rounds": scenario.timing.rounds,
-            "mode": mode, "run.scenario_file": "params/scenario.yaml",
-            "run.graph_file": "params/graph.yaml", "run.info_json": json.dumps(info),
-            "sync.window": window, "sync.timeout": timeout}
 
 
 def service_environment(domain_id: int, network: str) -> dict[str, str]:
@@ -137,7 +119,10 @@ def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
     output = Path(output)
     params = output.parent / "params"
     (output.parent / "out").mkdir(parents=True, exist_ok=True)
-    recorder = recorder_parameters(scenario, mode=mode, window=window, timeout=timeout,
+    recorder = recorder_parameters(scenario, bag_path="out/bag",
+                                   scenario_file="params/scenario.yaml",
+                                   graph_file="params/graph.yaml", mode=mode, window=window,
+                                   timeout=timeout,
                                    group=group, processes=processes)
     write_params_files(scenario, params, mode=mode, window=window, timeout=timeout,
                        recorder=recorder)
