@@ -14,6 +14,7 @@ from pathlib import Path
 
 from netmrac_graph.errors import ConfigError, RunError
 from netmrac_wire import agent_node, run_topics
+from netmrac_wire.node_tools import CREATED_LINE
 
 from .domains import reserve_domain
 from .environment import child_environment
@@ -35,6 +36,7 @@ class LaunchOptions:
     timeout: float = 10.0
     only: tuple[str, ...] = ()       # node names this launcher starts (multi-host); () = all
     extra_env: dict = field(default_factory=dict)
+    ready_timeout: float = READY_TIMEOUT   # s per start attempt of a node (then one retry)
 
 
 @dataclass
@@ -73,9 +75,44 @@ def launch(scenario, opts: LaunchOptions) -> LaunchResult:
         raise ConfigError("--group", "", f"{len(groups) + 2} processes exceed {MAX_PROCESSES} "
                           "(Fast DDS localhost discovery reaches ~32 participants)",
                           f"--group {-(-scenario.m // (MAX_PROCESSES - 2))} or more")
+    check_options(opts)
+    with reserve_domain(opts.domain_id) as domain:   # a refused --domain-id leaves nothing
+        run_dir = _make_run_dir(scenario, opts)
+        return _launch(scenario, opts, groups, run_dir, domain)
+
+
+def check_options(opts: LaunchOptions) -> None:
+    """Reject bad launcher options with one ConfigError line each (before anything is made)."""
+    from netmrac_graph.yamlfile import check_number
+
+    for name, value in (("--window", opts.window),):
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise ConfigError(name, "", f"is {value!r}", "an integer >= 1")
+    check_number(opts.timeout, "--timeout", "", low=0.0, low_open=True)
+    check_number(opts.ready_timeout, "ready_timeout", "", low=0.0, low_open=True)
+    if opts.mode not in ("sync", "realtime"):
+        raise ConfigError("--mode", "", f"is {opts.mode!r}", "sync | realtime")
+    out = Path(opts.out)
+    for parent in (out, *out.parents):
+        if parent.exists():
+            if not parent.is_dir():
+                raise ConfigError("--out", "", f"{out}: {parent} is not a directory",
+                                  "a directory for run folders (created if missing)")
+            break
+
+
+def _make_run_dir(scenario, opts: LaunchOptions) -> Path:
     stamp = time.strftime("%Y%m%d-%H%M%S")
     run_dir = Path(opts.out) / f"{scenario.name}-{opts.mode}-{stamp}-{os.getpid()}"
-    run_dir.mkdir(parents=True, exist_ok=False)
+    try:
+        run_dir.mkdir(parents=True, exist_ok=False)
+    except OSError as exc:
+        raise ConfigError("--out", "", f"cannot create {run_dir}: {exc.strerror or exc}",
+                          "a writable directory for run folders") from None
+    return run_dir
+
+
+def _launch(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> LaunchResult:
     (run_dir / "scenario.yaml").write_text(scenario.text)
     (run_dir / "graph.yaml").write_text(scenario.graph_text)
     bag = run_dir / "bag"
@@ -94,44 +131,61 @@ def launch(scenario, opts: LaunchOptions) -> LaunchResult:
     params = write_params_files(scenario, run_dir / "params", mode=opts.mode,
                                 window=opts.window, timeout=opts.timeout, recorder=recorder)
     py = sys.executable
-    with reserve_domain(opts.domain_id) as domain:
-        env = child_environment(domain.domain_id, log_dir=run_dir / "logs" / "ros",
-                                discovery=opts.discovery)
-        env.update(opts.extra_env)
-        print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
-              f"{scenario.m} agents in {len(groups)} processes)", flush=True)
-        shm_before = snapshot_shm()
-        specs = [ChildSpec("recorder", [py, "-m", "netmrac_bag.recorder", "--ros-args",
-                                        "--params-file", str(params["recorder"])], env,
-                           ready_line="READY recorder", ready_timeout=READY_TIMEOUT)]
-        for ids in groups:
-            name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{_id_text(ids)}"
-            specs.append(ChildSpec(name, [py, "-m", "netmrac_agent.node", "--agents",
-                                          _id_text(ids), "--ros-args", "--params-file",
-                                          str(params["agents"])], env,
-                                   ready_line=f"READY {agent_node(ids[-1])}",
-                                   ready_timeout=READY_TIMEOUT))
-        specs.append(ChildSpec("leader", [py, "-m", "netmrac_leader.node", "--ros-args",
-                                          "--params-file", str(params["leader"])], env))
-        if opts.only:
-            specs = [s for s in specs if _selected(s.name, opts.only)]
-        t0 = time.monotonic()
-        result = LaunchResult(0, run_dir, bag, domain.domain_id)
-        with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()]) as sup:
-            restore = install_signal_handlers(sup.request_stop)
-            try:
-                result.code, result.failures = _supervise(sup, specs)
-            finally:
-                others = [s.name for s in specs if s.name != "recorder" and s.name in sup.names()]
-                sup.stop(first=others)
-                restore()
-            result.wall_s = time.monotonic() - t0
-        if result.failures:
-            _report_failure_round(result, scenario)
-        removed = cleanup_shm(shm_before)
-        if removed:
-            print(f"removed {len(removed)} shared-memory leftovers", flush=True)
+    env = child_environment(domain.domain_id, log_dir=run_dir / "logs" / "ros",
+                            discovery=opts.discovery)
+    env.update(opts.extra_env)
+    _write_environment(run_dir / "logs" / "environment.json", env)
+    print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
+          f"{scenario.m} agents in {len(groups)} processes)", flush=True)
+    shm_before = snapshot_shm()
+    # ready_line: the node is matched and waits for time; alive_line: Node() was created (a
+    # Fast DDS start-up deadlock happens before it; a node past it is only waiting for others)
+    specs = [ChildSpec("recorder", [py, "-m", "netmrac_bag.recorder", "--ros-args",
+                                    "--params-file", str(params["recorder"])], env,
+                       ready_line="READY recorder", ready_timeout=opts.ready_timeout,
+                       alive_line=CREATED_LINE)]
+    for ids in groups:
+        name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{_id_text(ids)}"
+        specs.append(ChildSpec(name, [py, "-m", "netmrac_agent.node", "--agents",
+                                      _id_text(ids), "--ros-args", "--params-file",
+                                      str(params["agents"])], env,
+                               ready_line=f"READY {agent_node(ids[-1])}",
+                               ready_timeout=opts.ready_timeout, alive_line=CREATED_LINE))
+    # the leader is up once its node exists: its READY waits for every other node (and, with
+    # --only, for other hosts), which is not a start-up failure of the leader
+    specs.append(ChildSpec("leader", [py, "-m", "netmrac_leader.node", "--ros-args",
+                                      "--params-file", str(params["leader"])], env,
+                           ready_line=CREATED_LINE, ready_timeout=opts.ready_timeout))
+    if opts.only:
+        specs = [s for s in specs if _selected(s.name, opts.only)]
+    t0 = time.monotonic()
+    result = LaunchResult(0, run_dir, bag, domain.domain_id)
+    with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()]) as sup:
+        restore = install_signal_handlers(sup.request_stop)
+        try:
+            result.code, result.failures = _supervise(sup, specs)
+        finally:
+            others = [s.name for s in specs if s.name != "recorder" and s.name in sup.names()]
+            sup.stop(first=others)
+            restore()
+        result.wall_s = time.monotonic() - t0
+    if result.failures:
+        _report_failure_round(result, scenario)
+    removed = cleanup_shm(shm_before)
+    if removed:
+        print(f"removed {len(removed)} shared-memory leftovers", flush=True)
     return result
+
+
+ENV_RECORDED = ("ROS_", "RMW_", "FASTRTPS_", "FASTDDS_", "NETMRAC_", "RCUTILS_",
+                "AMENT_PREFIX_PATH", "PYTHONUNBUFFERED")
+
+
+def _write_environment(path: Path, env: dict) -> None:
+    """Record the ROS/DDS part of the node environment of the run (not the user's whole env)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    chosen = {k: v for k, v in sorted(env.items()) if k.startswith(ENV_RECORDED)}
+    path.write_text(json.dumps(chosen, indent=2) + "\n")
 
 
 def _report_failure_round(result: LaunchResult, scenario) -> None:
@@ -140,8 +194,9 @@ def _report_failure_round(result: LaunchResult, scenario) -> None:
     from netmrac_wire import LEADER_R, agent_state
 
     for name, _code in result.failures:
-        if not isinstance(name, str) or not (name == "leader" or name.startswith("agent_")):
-            continue
+        if not isinstance(name, str) or not (name == "leader" or (
+                name.startswith("agent_") and name[6:].isdigit())):
+            continue         # a start-up failure (its text), the recorder or an agent group
         topic = LEADER_R if name == "leader" else agent_state(int(name.split("_")[1]))
         try:
             cols = read_joint_state_columns(result.bag, topics=[topic])

@@ -75,6 +75,11 @@ class ChildSpec:
         How many times to kill and start again a child that missed its ready line.
     cwd : path, optional
         Working directory of the child.
+    alive_line : str, optional
+        Text the child prints once it got past the step that can hang (DDS participant
+        creation) and is only waiting for others. A child that printed it is not killed at its
+        ready deadline while another starting child has not printed its own alive line yet
+        (that one is the culprit: it is killed and retried, the others keep waiting for it).
     """
 
     name: str
@@ -84,6 +89,7 @@ class ChildSpec:
     ready_timeout: float | None = None
     retries: int = 1
     cwd: str | os.PathLike[str] | None = None
+    alive_line: str | None = None
 
 
 class _Child:
@@ -99,6 +105,7 @@ class _Child:
         self.log_path = log_path
         self.lines = lines
         self.ready = spec.ready_line is None
+        self.alive = self.ready
         self.eof = False
         self.stop_requested = False
         self.started_at = time.monotonic()
@@ -223,11 +230,11 @@ class Supervisor:
                 for child in list(pending):
                     if child.ready:
                         pending.remove(child)
-                    elif child.eof and child.exited() or now >= self._deadline(child):
+                    elif child.eof and child.exited() or now >= self._deadline(child, pending):
                         pending.remove(child)
                         retry.append(child)
                 if pending and not retry:
-                    soonest = min(self._deadline(c) for c in pending)
+                    soonest = min(self._deadline(c, pending) for c in pending)
                     self._cond.wait(max(0.0, min(soonest - now, 0.5)))
             for k, child in enumerate(retry):
                 reason = self._not_ready_reason(child)
@@ -237,8 +244,13 @@ class Supervisor:
                         time.sleep(stagger_s)
                     note = f"{reason}; starting it again (attempt {child.attempt + 1})"
                     pending.append(self._spawn(child.spec, child.attempt + 1, note=note))
+                    for other in pending:     # who waited for it gets a full timeout again
+                        if other.alive:
+                            other.started_at = max(other.started_at, time.monotonic())
                 else:
                     failures.append(self._failure_text(child, reason))
+            if failures:
+                break        # the run cannot start; the others are only waiting for the culprit
         if failures:
             raise RunError("; ".join(failures))
         return {name: self._children[name].proc.pid for name in names if name in self._children}
@@ -259,9 +271,14 @@ class Supervisor:
         if spec.retries < 0:
             raise ValueError(f"child {spec.name!r}: retries must be >= 0")
 
-    def _deadline(self, child: _Child) -> float:
+    def _deadline(self, child: _Child, pending: Sequence[_Child] = ()) -> float:
+        """When ``child`` must be ready; an alive child waits as long as a stuck one may take."""
         timeout = child.spec.ready_timeout
-        return child.started_at + (DEFAULT_READY_TIMEOUT if timeout is None else timeout)
+        own = child.started_at + (DEFAULT_READY_TIMEOUT if timeout is None else timeout)
+        if child.alive and child.spec.alive_line is not None and any(
+                c is not child and not c.alive for c in pending):
+            return float("inf")      # waits for the stuck one (which is bounded by retries)
+        return own
 
     def _spawn(self, spec: ChildSpec, attempt: int, note: str | None = None) -> _Child:
         """Popen one attempt in a new session, with its output reader thread.
@@ -275,8 +292,10 @@ class Supervisor:
             log_path = self.log_dir / f"{spec.name}.log"
             log = open(log_path, "w" if attempt == 1 else "a", encoding="utf-8", buffering=1)
         try:
+            env = dict(spec.env if spec.env is not None else os.environ)
+            env["NETMRAC_ATTEMPT"] = str(attempt)   # which start attempt (logs, test hooks)
             proc = subprocess.Popen(
-                list(spec.argv), env=dict(spec.env) if spec.env is not None else None,
+                list(spec.argv), env=env,
                 cwd=spec.cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
                 stderr=subprocess.STDOUT, start_new_session=True, close_fds=True,
                 pass_fds=self._pass_fds)
@@ -303,8 +322,9 @@ class Supervisor:
         try:
             for raw in iter(stream.readline, b""):
                 line = raw.decode("utf-8", "replace").rstrip("\r\n")
-                ready_line = child.spec.ready_line
-                self._emit(child, line, ready=bool(ready_line) and ready_line in line)
+                ready_line, alive_line = child.spec.ready_line, child.spec.alive_line
+                self._emit(child, line, ready=bool(ready_line) and ready_line in line,
+                           alive=bool(alive_line) and alive_line in line)
         except (OSError, ValueError):
             pass
         finally:
@@ -318,12 +338,15 @@ class Supervisor:
                 child.eof = True
                 self._cond.notify_all()
 
-    def _emit(self, child: _Child, line: str, *, ready: bool = False) -> None:
+    def _emit(self, child: _Child, line: str, *, ready: bool = False,
+              alive: bool = False) -> None:
         """Record one line of ``child``: memory (and readiness), log file, prefixed echo."""
         with self._cond:
             child.lines.append(line)
             if ready:
                 child.ready = True
+            if ready or alive:
+                child.alive = True
             self._cond.notify_all()
         if child.log is not None:
             try:

@@ -1,0 +1,2 @@
+name: no-weights
+agents: 3

@@ -1,0 +1,167 @@
+"""Runtime faults on real processes (m = 3): a node killed mid-run, the recorder killed, a
+diverging run, a node that hangs at start-up. Each ends non-zero, names the culprit, stops the
+rest and leaves a readable bag of everything recorded up to the fault."""
+from __future__ import annotations
+
+import re
+import signal
+import time
+import warnings
+
+import numpy as np
+import pytest
+from fault_helpers import Launcher, node_pid, write_case
+
+from netmrac_analysis.bag_trajectory import load_run
+from netmrac_graph.scenario import load_scenario
+from netmrac_launch.run import LaunchOptions, launch
+from netmrac_sim.network import simulate
+
+NOTICE_S = 5.0     # the launcher must notice a dead node within this
+
+
+def _load(bag):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")     # IncompleteRunWarning / TruncatedBagWarning
+        return load_run(bag)
+
+
+def _kill_mid_run(tmp_path, needle: str, name: str):
+    path = write_case(tmp_path, "star", 3, duration=60.0)
+    scenario = load_scenario(path)
+    with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "20") as run:
+        run.wait_for(r"progress: round [1-9]\d*/")          # time is running
+        victim = node_pid(run.proc.pid, needle)
+        t_kill = time.monotonic()
+        import os
+        os.kill(victim, signal.SIGKILL)
+        t_seen, _ = run.wait_for(rf"error: {name} failed \(exit code -9\)", timeout=30)
+        code = run.wait(timeout=90)
+    assert t_seen - t_kill < NOTICE_S, run.text
+    assert code == 1, run.text
+    k = int(re.search(rf"error: {name} stopped after round (\d+)", run.text).group(1))
+    assert 0 < k < scenario.timing.rounds, run.text
+    bags = list((tmp_path / "runs").glob("*/bag"))
+    assert len(bags) == 1 and (bags[0] / "metadata.yaml").exists(), run.text
+    return scenario, k, _load(bags[0]), run.text
+
+
+def _contiguous_topics(bag, scenario) -> dict[str, int]:
+    """Every topic of the bag holds rounds 0..K_topic without a gap; returns K_topic."""
+    from netmrac_bag.reader import read_joint_state_columns
+    from netmrac_wire import LEADER_R, LEADER_Y, agent_state, agent_y
+
+    topics = [LEADER_R, LEADER_Y] + [f(i) for i in range(1, scenario.m + 1)
+                                     for f in (agent_y, agent_state)]
+    cols = read_joint_state_columns(bag, topics=topics)
+    last = {}
+    delta_ns = int(round(scenario.timing.delta * 1e9))
+    for topic in topics:
+        rounds = np.sort(np.asarray(cols[topic].stamp_ns) // delta_ns)
+        np.testing.assert_array_equal(rounds, np.arange(len(rounds)), err_msg=topic)
+        last[topic] = int(rounds[-1])
+    return last
+
+
+def _same_as_simulation(scenario, traj, k_last):
+    ref = simulate(scenario.replace(timing=type(scenario.timing)(
+        scenario.timing.dt, scenario.timing.delta, (k_last + 1) * scenario.timing.delta)))
+    n = len(traj.t)
+    np.testing.assert_array_equal(np.round(traj.t / scenario.timing.delta), np.arange(n))
+    np.testing.assert_allclose(traj.y, ref.y[:n], rtol=1e-9, atol=1e-12)
+
+
+def test_agent_killed_mid_run(tmp_path):
+    scenario, k, run, out = _kill_mid_run(tmp_path, "--agents 2 ", "agent_2")
+    traj = run.trajectory
+    # every round up to the fault is in the bag (the others may be one round further)
+    assert traj.t[-1] >= (k - 1) * scenario.timing.delta, (k, traj.t[-1])
+    _same_as_simulation(scenario, traj, k)
+    assert _contiguous_topics(run.trajectory.meta["bag"], scenario)["/agent_2/state"] == k
+    assert "bag:" in out           # the summary of what was recorded is printed
+
+
+def test_leader_killed_mid_run(tmp_path):
+    scenario, k, run, out = _kill_mid_run(tmp_path, "netmrac_leader.node", "leader")
+    traj = run.trajectory
+    last = _contiguous_topics(run.trajectory.meta["bag"], scenario)
+    assert last["/leader/r"] == k
+    # the agents are stopped at once: their states lag the leader by at most the window (64)
+    assert traj.t[-1] >= (k - 65) * scenario.timing.delta, (k, traj.t[-1])
+    _same_as_simulation(scenario, traj, k)
+
+
+def test_recorder_killed_stops_the_run(tmp_path):
+    path = write_case(tmp_path, "star", 3, duration=60.0)
+    with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "20") as run:
+        run.wait_for(r"progress: round [1-9]\d*/")
+        t_kill = time.monotonic()
+        import os
+        os.kill(node_pid(run.proc.pid, "netmrac_bag.recorder"), signal.SIGKILL)
+        t_seen, _ = run.wait_for(r"error: recorder failed \(exit code -9\)", timeout=30)
+        code = run.wait(timeout=90)
+    assert t_seen - t_kill < NOTICE_S, run.text
+    assert code == 1, run.text      # never a run that looks fine without its recording
+    # the agents and the leader were stopped by the launcher, not run to the end
+    assert "leader: 12000 rounds in" not in run.text
+    # the bag was never closed (no metadata.yaml); what reached the file (whole MCAP chunks)
+    # is readable with a warning, or -- killed before the first chunk -- it says it is empty
+    bags = list((tmp_path / "runs").glob("*/bag"))
+    assert len(bags) == 1 and not (bags[0] / "metadata.yaml").exists()
+    from netmrac_graph.errors import ConfigError
+    try:
+        with pytest.warns(UserWarning, match="not closed"):
+            traj = load_run(bags[0]).trajectory
+    except ConfigError as exc:
+        assert "empty bag" in str(exc), exc
+    else:
+        assert len(traj.t) > 0 and np.isfinite(traj.y).all()
+
+
+def test_diverging_run_names_agent_and_time(tmp_path, capfd):
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=3.0, gamma=3.0e4))
+    with pytest.raises(Exception) as inproc:           # the in-process simulation diverges too
+        simulate(scenario)
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", timeout=20.0))
+    err = capfd.readouterr().err
+    assert result.code == 1, err
+    m = re.search(r"(agent_\d): diverged \(non-finite or > 1e8 state\) at t = ([0-9.e+-]+) s "
+                  r"\(round (\d+)\)", err)
+    assert m, err
+    t_fail, k_fail = float(m.group(2)), int(m.group(3))
+    assert abs(t_fail - k_fail * scenario.timing.delta) < 1e-9 * max(t_fail, 1)
+    # the in-process check runs every 50 rounds: it sees the divergence no earlier
+    t_inproc = float(re.search(r"t = ([0-9.e+-]+)", str(inproc.value)).group(1))
+    assert t_fail <= t_inproc + 1e-9, (t_fail, str(inproc.value))
+    run = _load(result.bag)
+    traj = run.trajectory
+    assert traj.t[-1] >= t_fail - 2 * scenario.timing.delta
+    assert np.isfinite(traj.y).all() and np.abs(traj.y).max() <= 1e8
+    assert not any(p.name.startswith("fastrtps") for p in (tmp_path / "runs").rglob("*"))
+
+
+def test_node_hanging_at_start_is_restarted_once(tmp_path, capfd):
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.1))
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", ready_timeout=12.0,
+                                            extra_env={"NETMRAC_TEST_HANG_AT_START":
+                                                       "agent_2:1"}))
+    out = capfd.readouterr().out
+    assert result.code == 0, out
+    assert "[agent_2] netmrac: did not start within 12 s; starting it again (attempt 2)" in out
+    assert out.count("starting it again") == 1, out      # only the stuck node was restarted
+    np.testing.assert_allclose(_load(result.bag).trajectory.y, simulate(scenario).y, rtol=1e-9)
+
+
+def test_node_hanging_at_start_fails_after_one_retry(tmp_path, capfd):
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.1))
+    t0 = time.monotonic()
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", ready_timeout=5.0,
+                                            extra_env={"NETMRAC_TEST_HANG_AT_START":
+                                                       "agent_2"}))
+    wall = time.monotonic() - t0
+    err = capfd.readouterr().err
+    assert result.code == 1, err
+    line = [ln for ln in err.splitlines() if ln.startswith("error:")][0]
+    assert "agent_2 did not start within 5 s (tried 2 times)" in line, err
+    assert "agent_1" not in line and "agent_3" not in line and "recorder" not in line, line
+    assert wall < 40, wall
