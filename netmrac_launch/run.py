@@ -248,13 +248,23 @@ def _selected(process: str, only: tuple[str, ...]) -> bool:
     return process in only
 
 
+RECORDER_GRACE = 5.0     # s the recorder may take to write the last samples after the nodes end
+
+
 def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
-    """Start everything, wait for the end; 0, 130 (interrupted) or 1 (a node failed)."""
+    """Start everything, wait for the end; 0, 130 (interrupted) or 1 (a node failed).
+
+    In sync mode the recorder ends by itself once it holds every round. In realtime mode a
+    sample may be missing for good (a round skipped by a late node is still published, but a
+    node may end first), so once every other node has ended the recorder gets
+    ``RECORDER_GRACE`` s and is then stopped with SIGINT, which closes the bag.
+    """
     try:
         sup.start_many(specs)       # every node waits for its matches, the leader for all
     except RunError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         return 1, [(str(exc), None)]
+    grace_end = None
     while True:
         if sup.stop_requested:
             return 130, []
@@ -265,6 +275,14 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
             print(f"error: {name} failed (exit code {code}): {last[0]}", file=sys.stderr,
                   flush=True)
             return 1, failed
-        if not sup.running():
+        running = sup.running()
+        if not running:
             return 0, []
+        if running == ["recorder"]:
+            grace_end = grace_end if grace_end is not None else time.monotonic() + RECORDER_GRACE
+            if time.monotonic() > grace_end:
+                print("netmrac: every node has ended; stopping the recorder", flush=True)
+                codes = sup.stop()
+                return (0, []) if codes.get("recorder") in (0, 130, -2) else \
+                    (1, [("recorder", codes.get("recorder"))])
         time.sleep(0.1)
