@@ -35,12 +35,9 @@ COPY netmrac_leader/ netmrac_leader/
 COPY netmrac_sim/ netmrac_sim/
 COPY netmrac_wire/ netmrac_wire/
 
-# Same pins as `make` (pip install -c requirements.lock '.[ros]'); the lock's "-e <checkout>"
-# line names the developer's editable install and is no constraint here.
+# Same pins as `make` (pip install -c requirements.lock '.[ros]').
 RUN python -m venv /opt/venv \
- && grep -v '^-e ' requirements.lock > /tmp/constraints.txt \
- && pip install -q -c /tmp/constraints.txt '.[ros]' \
- && rm /tmp/constraints.txt
+ && pip install -q -c requirements.lock '.[ros]'
 
 COPY scripts/ scripts/
 COPY config/ config/

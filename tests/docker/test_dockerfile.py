@@ -59,15 +59,14 @@ def test_pip_install_uses_the_lock_file_like_the_makefile() -> None:
     run = next(args for args in of("RUN") if "pip install" in args)
     make = next(line for line in (ROOT / "Makefile").read_text().splitlines()
                 if "pip install" in line and "requirements.lock" in line)
-    assert "-c requirements.lock" in make and "-c /tmp/constraints.txt" in run
-    assert "grep -v '^-e ' requirements.lock > /tmp/constraints.txt" in run
+    assert "-c requirements.lock" in make and "-c requirements.lock" in run
     extras = re.search(r"'\.\[([\w,]+)\]'", run)
     assert extras and extras.group(1) == "ros"
     assert "ros" in re.search(r"'\.\[([\w,]+)\]'", make).group(1).split(",")
-    # the filtered lock keeps every pin but the checkout's editable line
+    # the lock holds pins only (pip refuses editable lines as constraints)
     lock = (ROOT / "requirements.lock").read_text().splitlines()
-    kept = [ln for ln in lock if not ln.startswith("-e ")]
-    assert all("==" in ln for ln in kept if ln.strip() and not ln.startswith("#"))
+    assert all("==" in ln and not ln.startswith("-e") for ln in lock
+               if ln.strip() and not ln.startswith("#"))
 
 
 def test_dockerignore_keeps_local_state_out_of_the_context() -> None:
