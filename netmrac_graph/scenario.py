@@ -19,27 +19,35 @@ Format (see README "Scenario files" for the full description)::
     adaptation: {error: local, normalisation: agent, bias: false}
     initial: {theta: zeros}                        # zeros | theta_star | [list of p numbers]
     timing: {dt: 0.001, delta: 0.001, duration: 20.0}
+    impairments: none                              # optional; see netmrac_agent.impairments:
+    #   {seed: 1, drop: 0.1, delay: 2, random_delay: 0,
+    #    links: {"3<-2": {drop: 0.5}}, silent: [{agent: 4, from: 10.0}, {link: "5<-4", from: 2}]}
 """
 from __future__ import annotations
 
 import dataclasses
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from netmrac_agent.impairments import Impairments, LinkImpairment, Silence, link_name
 from netmrac_agent.matching import theta_star
 from netmrac_agent.plant import TransferFunction, assumption1_problems
 from netmrac_agent.tuners import TUNERS
 from netmrac_leader.reference import REFERENCE_KINDS, Reference, Sinusoid
 
 from .errors import ConfigError
-from .graph import Graph, graph_from_dict, load_graph
+from .graph import LEADER, Graph, graph_from_dict, load_graph
 from .yamlfile import Fields, check_number, check_numbers, parse_yaml, read_yaml
 
 TOP_KEYS = ("name", "description", "graph", "leader", "reference", "plants", "disturbance",
-            "filter", "tuner", "adaptation", "initial", "timing")
+            "filter", "tuner", "adaptation", "initial", "timing", "impairments")
+IMPAIRMENT_KEYS = ("seed", "drop", "delay", "random_delay", "links", "silent")
+LINK_KEYS = ("drop", "delay", "random_delay")
+LINK_NAME = re.compile(r"^\s*(\d+)\s*<-\s*(\d+|leader)\s*$")
 ERROR_FORMS = ("local", "laplacian")
 NORM_SCOPES = ("agent", "network")
 FILTER_INPUTS = ("applied", "commanded")
@@ -122,6 +130,7 @@ class Scenario:
     norm_scope: str
     bias: bool
     timing: Timing
+    impairments: Impairments | str = "none"     # "none" or the impairments: section
 
     @property
     def m(self) -> int:
@@ -205,8 +214,97 @@ def build_scenario(data: Any, text: str, source: str, g: Graph, graph_text: str,
     if len(poles) != order - 1:
         raise filt.error("poles", f"has {len(poles)} poles but the plants have order {order}",
                          f"{order - 1} poles (filters of order n - 1, Eqs. 14-15)")
+    impairments = parse_impairments(top.raw("impairments", "none"), source, g, error_form,
+                                    timing)
     return Scenario(name, source, text, g, graph_text, leader, reference, agents, poles,
-                    filter_input, tuner, error_form, norm_scope, bias, timing)
+                    filter_input, tuner, error_form, norm_scope, bias, timing, impairments)
+
+
+def parse_impairments(raw: Any, source: str, g: Graph | None, error_form: str,
+                      timing: Timing) -> Impairments | str:
+    """Validate an ``impairments:`` mapping (or ``none``) against graph ``g``.
+
+    Links are named ``"i<-j"`` (receiver i hears sender j, an agent id or ``leader``) and must
+    exist: j is an in-neighbour of i (i hears y_j), or, with the Laplacian error form, j
+    listens to i (i hears e_j). Delays are in rounds of ``timing.delta``. Every rejection is
+    one ConfigError line naming ``impairments.<field>``. With ``g = None`` (a node, which
+    knows only its neighbours, re-reading a section the launcher validated) the links are
+    checked for form only.
+    """
+    if raw is None or raw == "none":
+        return "none"
+    f = Fields(raw, source, "impairments", IMPAIRMENT_KEYS)
+    default = _link_impairment(f, LinkImpairment(), timing)
+    links = []
+    raw_links = f.raw("links", {}) or {}
+    if not isinstance(raw_links, dict):
+        raise f.error("links", f"must be a mapping, got {type(raw_links).__name__}",
+                      '{"3<-2": {drop: 0.5, delay: 1}}')
+    for name, spec in raw_links.items():
+        receiver, sender = _link(f, f"links.{name}", name, g, error_form)
+        lf = Fields(spec, source, f.field(f"links.{name}"), LINK_KEYS)
+        links.append((receiver, sender, _link_impairment(lf, default, timing)))
+    silent = []
+    raw_silent = f.raw("silent", []) or []
+    if not isinstance(raw_silent, list):
+        raise f.error("silent", f"must be a list, got {type(raw_silent).__name__}",
+                      '[{agent: 4, from: 10.0}, {link: "3<-2", from: 5.0}]')
+    for k, item in enumerate(raw_silent):
+        sf = Fields(item, source, f.field(f"silent[{k}]"), ("agent", "link", "from"))
+        start = sf.number("from", low=0.0)
+        if sf.has("agent") == sf.has("link"):
+            raise sf.error("agent", "needs exactly one of agent / link",
+                           '{agent: 4, from: 10.0} or {link: "3<-2", from: 10.0}')
+        if sf.has("link"):
+            receiver, sender = _link(sf, "link", sf.raw("link"), g, error_form)
+            silent.append(Silence(sender, start, receiver))
+            continue
+        who = sf.raw("agent")
+        top = g.m if g is not None else float("inf")
+        if who != LEADER and (isinstance(who, bool) or not isinstance(who, int)
+                              or not 1 <= who <= top):
+            raise sf.error("agent", f"is {who!r}", f"an agent id 1..{top} or leader")
+        silent.append(Silence(who, start))
+    return Impairments(f.integer("seed", 0, low=0), default, tuple(links), tuple(silent))
+
+
+def _link_impairment(f: Fields, base: LinkImpairment, timing: Timing) -> LinkImpairment:
+    """drop / delay / random_delay of ``f``, each defaulting to ``base``'s."""
+    imp = LinkImpairment(f.number("drop", base.drop, low=0.0, high=1.0),
+                         f.integer("delay", base.delay, low=0),
+                         f.integer("random_delay", base.random_delay, low=0))
+    if imp.delay + imp.random_delay > timing.rounds:
+        raise f.error("delay", f"delay + random_delay = {imp.delay + imp.random_delay} rounds "
+                      f"exceed the run ({timing.rounds} rounds)",
+                      f"at most {timing.rounds} rounds in all")
+    return imp
+
+
+def _link(f: Fields, key: str, name: Any, g: Graph | None,
+          error_form: str) -> tuple[int, int | str]:
+    """(receiver, sender) of a link name ``"i<-j"`` that exists in ``g``."""
+    match = LINK_NAME.match(name) if isinstance(name, str) else None
+    if match is None:
+        raise f.error(key, f"{name!r} is not a link name", '"i<-j" with agent ids, or "i<-leader"')
+    receiver = int(match.group(1))
+    sender: int | str = match.group(2) if match.group(2) == LEADER else int(match.group(2))
+    if g is None:
+        return receiver, sender
+    if not 1 <= receiver <= g.m:
+        raise f.error(key, f"names agent {receiver}, which {g.source} does not have",
+                      f"agent ids 1..{g.m}")
+    hears = (g.leader_weight(receiver) > 0 if sender == LEADER
+             else sender in g.in_neighbours(receiver))
+    if error_form == "laplacian" and sender != LEADER:
+        hears = hears or sender in g.out_neighbours(receiver)
+    if not hears:
+        heard = ([LEADER] if g.leader_weight(receiver) > 0 else []) + \
+            g.in_neighbours(receiver) + \
+            (g.out_neighbours(receiver) if error_form == "laplacian" else [])
+        raise f.error(key, f"{link_name(receiver, sender)}: agent {receiver} hears nothing "
+                      f"from {sender} in {g.source}",
+                      ", ".join(link_name(receiver, j) for j in dict.fromkeys(heard)))
+    return receiver, sender
 
 
 def _transfer_function(f: Fields, *, leader: bool = False) -> TransferFunction:
@@ -281,6 +379,11 @@ def _agents(top: Fields, g: Graph, leader: TransferFunction, poles, bias: bool,
             raise ConfigError(top.source, f"plants.agents.{key}",
                               f"names an agent the graph {g.source} does not have",
                               f"agent ids 1..{g.m}")
+    lacking = [i for i in range(1, g.m + 1) if i not in overrides_raw]
+    if lacking and not pf.has("default"):
+        raise pf.error("default", f"is missing, and agent(s) {', '.join(map(str, lacking))} "
+                       f"of the graph {g.source} have no plants.agents entry",
+                       "plants.default, or a plants.agents entry for every agent of the graph")
     theta_init = initial.raw("theta", "zeros")
     specs = []
     for i in range(1, g.m + 1):

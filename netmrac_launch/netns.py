@@ -12,10 +12,12 @@ disappears with :meth:`Lab.close` (a context manager does it on any exit)::
         ...
         seen, dropped = lab.loss_counters(lab.hosts[1])
 
-Inside each host namespace ``lo`` is up (Fast DDS delivers to processes of the same host
-through it) and ``224.0.0.0/4`` is routed to ``eth0`` (without a route, multicast sends
-fail with ENETUNREACH: the namespace has no default route). The bridge has multicast
+Inside each host namespace ``lo`` is up (required: with ``lo`` down not even two nodes of
+the same host match) and ``224.0.0.0/4`` is routed to ``eth0`` (Fast DDS picks the interface
+of its multicast sockets itself and discovers without it; a plain ``sendto`` to a group fails
+with ENETUNREACH, since the namespace has no default route). The bridge has multicast
 snooping off, so multicast floods to every port without needing an IGMP querier.
+:meth:`Lab.add_loss` and :meth:`Lab.block_multicast` impair the links with iptables.
 
 Needs root and ``ip`` (iproute2); :func:`unavailable` says why a lab cannot be built.
 :meth:`Lab.add_loss` needs ``iptables`` with the ``statistic`` match
@@ -23,6 +25,7 @@ Needs root and ``ip`` (iproute2); :func:`unavailable` says why a lab cannot be b
 """
 from __future__ import annotations
 
+import itertools
 import os
 import re
 import shutil
@@ -34,6 +37,8 @@ from pathlib import Path
 
 LOSS_CHAIN = "NETMRAC_LOSS"
 """iptables chain (filter table) holding the random DROP rule of :meth:`Lab.add_loss`."""
+
+_SERIAL = itertools.count()
 
 DOMAIN_LOCK_DIR = "/tmp/netmrac-domains"
 """Directory of :mod:`netmrac_launch.domains`' lock files; :meth:`Lab.host_argv` can give
@@ -79,12 +84,34 @@ def loss_unavailable() -> str | None:
     reason = unavailable()
     if reason:
         return reason
-    with Lab(1, tag=f"nmlp{os.getpid() % 10000}") as lab:
+    with Lab(1, tag=f"nmlp{os.getpid()}") as lab:
         try:
             lab.add_loss(lab.hosts[0], 0.5)
         except subprocess.CalledProcessError as exc:
             return f"the kernel refuses the statistic match: {exc.stderr.strip()}"
     return None
+
+
+_OURS = re.compile(r"^(?:nm(\d+)x\d+-(?:h\d+|hub)|nmlp(\d+)-(?:h\d+|hub)|nmprobe(\d+))$")
+
+
+def sweep_stale() -> list[str]:
+    """Delete namespaces a killed lab left behind: names of this module whose pid is gone."""
+    listing = _run(["ip", "netns", "list"], check=False).stdout
+    removed = []
+    for line in listing.splitlines():
+        name = line.split()[0] if line.split() else ""
+        match = _OURS.match(name)
+        if not match:
+            continue
+        pid = int(next(g for g in match.groups() if g))
+        if pid == os.getpid() or Path(f"/proc/{pid}").exists():
+            continue
+        if _run(["ip", "netns", "pids", name], check=False).stdout.strip():
+            continue                        # something still runs inside: leave it alone
+        _run(["ip", "netns", "del", name], check=False)
+        removed.append(name)
+    return removed
 
 
 @dataclass(frozen=True)
@@ -107,16 +134,22 @@ class Lab:
     subnet : str
         First three octets of the /24 used inside the namespaces (host i gets ``.i+1``).
     tag : str, optional
-        Prefix of the namespace names (default ``nm<pid>``); names are ``<tag>-h<i>`` and
+        Prefix of the namespace names (default ``nm<pid>x<k>``); names are ``<tag>-h<i>`` and
         ``<tag>-hub``.
+    multicast_route, loopback : bool
+        Route 224.0.0.0/4 to eth0 and bring ``lo`` up in the host namespaces (both default
+        True; False only to show what breaks without them, see docs/multi-host.md).
     """
 
-    def __init__(self, n: int, *, subnet: str = "10.77.0", tag: str | None = None):
+    def __init__(self, n: int, *, subnet: str = "10.77.0", tag: str | None = None,
+                 multicast_route: bool = True, loopback: bool = True):
         if not 1 <= n <= 250:
             raise ValueError(f"n must be 1..250, not {n}")
-        self.tag = tag or f"nm{os.getpid()}"
+        sweep_stale()
+        self.tag = tag or f"nm{os.getpid()}x{next(_SERIAL)}"
         self.hub = f"{self.tag}-hub"
         self.hosts = [Host(i, f"{self.tag}-h{i}", f"{subnet}.{i + 1}") for i in range(n)]
+        self.multicast_route, self.loopback = multicast_route, loopback
         self._procs: list[subprocess.Popen] = []
         self._made: list[str] = []
         try:
@@ -126,11 +159,12 @@ class Lab:
             raise
 
     # -- construction ---------------------------------------------------------------------
-    def _add_netns(self, name: str) -> None:
+    def _add_netns(self, name: str, loopback: bool = True) -> None:
         _run(["ip", "netns", "del", name], check=False)       # a leftover of a killed run
         _run(["ip", "netns", "add", name])
         self._made.append(name)
-        _run(["ip", "-n", name, "link", "set", "lo", "up"])
+        if loopback:
+            _run(["ip", "-n", name, "link", "set", "lo", "up"])
 
     def _build(self) -> None:
         self._add_netns(self.hub)
@@ -138,7 +172,7 @@ class Lab:
               "mcast_snooping", "0", "stp_state", "0", "forward_delay", "0"])
         _run(["ip", "-n", self.hub, "link", "set", "br0", "up"])
         for host in self.hosts:
-            self._add_netns(host.netns)
+            self._add_netns(host.netns, self.loopback)
             port = f"p{host.index}"
             _run(["ip", "-n", self.hub, "link", "add", port, "type", "veth", "peer", "name",
                   host.iface, "netns", host.netns])
@@ -146,7 +180,8 @@ class Lab:
             _run(["ip", "-n", host.netns, "addr", "add", f"{host.address}/24", "dev",
                   host.iface])
             _run(["ip", "-n", host.netns, "link", "set", host.iface, "up", "multicast", "on"])
-            _run(["ip", "-n", host.netns, "route", "add", "224.0.0.0/4", "dev", host.iface])
+            if self.multicast_route:
+                _run(["ip", "-n", host.netns, "route", "add", "224.0.0.0/4", "dev", host.iface])
 
     # -- processes --------------------------------------------------------------------------
     def host_argv(self, host: Host, argv: list[str], *, private_domain_locks: bool = True
@@ -161,7 +196,11 @@ class Lab:
         base = ["ip", "netns", "exec", host.netns]
         if not private_domain_locks:
             return base + list(argv)
-        Path(DOMAIN_LOCK_DIR).mkdir(mode=0o1777, exist_ok=True)
+        try:                                    # the mount point; as domains.py makes it
+            Path(DOMAIN_LOCK_DIR).mkdir()
+            os.chmod(DOMAIN_LOCK_DIR, 0o1777)
+        except FileExistsError:
+            pass
         script = f'mount -t tmpfs -o mode=1777 netmrac-domains {DOMAIN_LOCK_DIR} && exec "$@"'
         return base + ["sh", "-c", script, "sh", *argv]
 
@@ -194,6 +233,18 @@ class Lab:
         _run(ipt + ["-A", LOSS_CHAIN, "-m", "statistic", "--mode", "random", "--probability",
                     f"{probability:.6f}", "-j", "DROP"])
         _run(ipt + ["-A", "INPUT", "-i", host.iface, "-p", "udp", "-j", LOSS_CHAIN])
+
+    def block_multicast(self, host: Host) -> None:
+        """Drop every multicast datagram ``host`` sends or receives (as a network without
+        multicast would); :meth:`multicast_blocked` counts them."""
+        ipt = ["ip", "netns", "exec", host.netns, "iptables", "-w", "5"]
+        for chain in ("INPUT", "OUTPUT"):
+            _run(ipt + ["-A", chain, "-d", "224.0.0.0/4", "-j", "DROP"])
+
+    def multicast_blocked(self, host: Host) -> int:
+        """Multicast datagrams dropped by :meth:`block_multicast` in ``host`` so far."""
+        ipt = ["ip", "netns", "exec", host.netns, "iptables", "-w", "5", "-n", "-v", "-x", "-L"]
+        return sum(_packets(_run(ipt + [chain]).stdout, "DROP") for chain in ("INPUT", "OUTPUT"))
 
     def loss_counters(self, host: Host) -> tuple[int, int]:
         """(UDP datagrams that reached ``host``'s eth0, how many of them were dropped)."""

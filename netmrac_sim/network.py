@@ -4,6 +4,10 @@ Each round of length Delta every agent holds r, y_l and its neighbours' outputs 
 node that hears them every Delta knows) and advances with RK4 of step dt; with Delta = dt this
 is the fine reference. The equations are those of :mod:`netmrac_agent.dynamics`, compiled for
 all m agents at once; the leader is :class:`netmrac_leader.model.LeaderModel`.
+
+With an ``impairments:`` section the agents hear their neighbours through the lossy, delayed
+links of :mod:`netmrac_agent.impairments` (the recorded e stays the true consensus error);
+without one nothing of the impairment code runs.
 """
 from __future__ import annotations
 
@@ -12,6 +16,7 @@ import numpy as np
 from netmrac_agent.core import controller_params, follower_params
 from netmrac_agent.coupling import neighbour_reference, out_neighbour_term
 from netmrac_agent.dynamics import FollowerSet
+from netmrac_agent.impairments import NetworkLinks
 from netmrac_graph.errors import RunError
 from netmrac_leader.model import LeaderModel
 
@@ -57,10 +62,21 @@ def simulate(scenario) -> Trajectory:
         _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros)
     if not np.abs(Q).max() < DIVERGENCE_BOUND:
         _diverged(scenario, fs, Q)
-    # the round constants again, in bulk, for the recorded signals
+    return trajectory_from_states(scenario, fs, Q, r, y_l)
+
+
+def trajectory_from_states(scenario, fs: FollowerSet, Q: np.ndarray, r: np.ndarray,
+                           y_l: np.ndarray) -> Trajectory:
+    """The in-process :class:`Trajectory` of the states ``Q`` (rounds x nq) of ``fs``.
+
+    The round constants are rebuilt in bulk from the true outputs: the recorded signals
+    (eta, u) do not depend on what the agents heard.
+    """
+    W, a_l = scenario.graph.adjacency, scenario.graph.leader_weights
     Y = Q @ fs.Cy.T + fs.cy
     REF = neighbour_reference(W, Y.T, a_l[:, None], y_l[None, :]).T
-    OUT = out_neighbour_term(W_into, (Y - REF).T).T if laplacian else np.zeros_like(Y)
+    OUT = (out_neighbour_term(W.T, (Y - REF).T).T if scenario.error_form == "laplacian"
+           else np.zeros_like(Y))
     C = fs.round_constants_bulk(r, REF, OUT)
     return _trajectory(scenario, fs, Q, C, r, y_l, "inprocess")
 
@@ -69,6 +85,7 @@ def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) ->
     """Fill Q with the state at every round; on divergence the rows after it are NaN."""
     tm = scenario.timing
     K = tm.rounds
+    links = NetworkLinks.for_scenario(scenario) if scenario.impairments != "none" else None
     for k in range(K + 1):
         Q[k] = q
         if k % CHECK_EVERY == 0 and not np.abs(q).max() < DIVERGENCE_BOUND:
@@ -78,7 +95,11 @@ def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) ->
             return
         y = fs.outputs(q)
         ref = neighbour_reference(W, y, a_l, y_l[k])
+        if links is not None:               # what the agents hear through their links
+            ref = ref + links.reference_deviation(k, y, y_l[k])
         out = out_neighbour_term(W_into, y - ref) if laplacian else zeros
+        if links is not None and laplacian:
+            out = out + links.error_deviation(k, y - ref)
         q = fs.advance(q, fs.round_constants(r[k], ref, out), tm.dt, tm.substeps)
 
 
