@@ -141,7 +141,7 @@ class FollowerSet:
         else:
             Mn = np.full((npar, npar), ctrl.mu)
         # only s = [x, z, w] enters the linear part: the gain columns of K are zero
-        K = K[:, :ns]
+        K = np.ascontiguousarray(K[:, :ns])
         self._sparse = ns > SPARSE_ABOVE
         conv = (lambda M: sp.csr_array(M)) if self._sparse else (lambda M: M)
         self.K, self.BS, self.Mn = conv(K), conv(BS), conv(Mn)
@@ -158,10 +158,6 @@ class FollowerSet:
         if out is None:
             out = np.zeros(self.count)
         return self.c0 + self.Kh @ np.concatenate(((r,), ref, out))
-
-    def round_constants_bulk(self, r: np.ndarray, ref: np.ndarray, out: np.ndarray):
-        """``round_constants`` for K rounds at once: r (K,), ref and out (K x count)."""
-        return self.c0 + np.column_stack((r, ref, out)) @ self.Kh.T
 
     def outputs(self, q: np.ndarray) -> np.ndarray:
         """y_i = C_i x_i + v_y for every agent of the set (Eq. 1)."""
@@ -223,13 +219,17 @@ class FollowerSet:
         return self.Cy @ q + self.cy, u, theta.reshape(count, p), xi
 
     # -- signals for recording ---------------------------------------------------------------
-    def signals(self, Q: np.ndarray, C: np.ndarray) -> dict[str, np.ndarray]:
-        """Per-sample signals from states ``Q`` (K x nq) and round constants ``C`` (K x rows).
+    def signals(self, Q: np.ndarray, r: np.ndarray) -> dict[str, np.ndarray]:
+        """Per-sample signals from states ``Q`` (K x nq) and the reference ``r`` (K,).
+
+        The regressor rows of the round constants hold r (and constants) only, so eta needs
+        nothing of what the agents heard.
 
         Returns y, u (K x count), eta, theta and xi (K x count x p; xi None for gradient).
         """
         npar, ns, count, p = self.np, self.ns, self.count, self.p
-        eta = (Q[:, :ns] @ self.K_dense[:npar].T + C[:, :npar]).reshape(-1, count, p)
+        eta_c = self.c0[:npar] + np.multiply.outer(r, self.Kh[:npar, 0])
+        eta = (Q[:, :ns] @ self.K_dense[:npar].T + eta_c).reshape(-1, count, p)
         theta = Q[:, ns:ns + npar].reshape(-1, count, p)
         return {"y": Q @ self.Cy.T + self.cy, "u": (theta * eta).sum(axis=2), "eta": eta,
                 "theta": theta,

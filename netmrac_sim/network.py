@@ -69,22 +69,16 @@ def trajectory_from_states(scenario, fs: FollowerSet, Q: np.ndarray, r: np.ndarr
                            y_l: np.ndarray) -> Trajectory:
     """The in-process :class:`Trajectory` of the states ``Q`` (rounds x nq) of ``fs``.
 
-    The round constants are rebuilt in bulk from the true outputs: the recorded signals
-    (eta, u) do not depend on what the agents heard.
+    The recorded signals (eta, u) depend on the state and r only, not on what the agents
+    heard, so they are rebuilt in bulk from ``Q`` and ``r``.
     """
-    W, a_l = scenario.graph.adjacency, scenario.graph.leader_weights
-    Y = Q @ fs.Cy.T + fs.cy
-    REF = neighbour_reference(W, Y.T, a_l[:, None], y_l[None, :]).T
-    OUT = (out_neighbour_term(W.T, (Y - REF).T).T if scenario.error_form == "laplacian"
-           else np.zeros_like(Y))
-    C = fs.round_constants_bulk(r, REF, OUT)
-    return _trajectory(scenario, fs, Q, C, r, y_l, "inprocess")
+    return _trajectory(scenario, fs, Q, r, y_l, "inprocess")
 
 
 def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) -> None:
     """Fill Q with the state at every round; on divergence the rows after it are NaN."""
     tm = scenario.timing
-    K = tm.rounds
+    K, dt, substeps = tm.rounds, tm.dt, tm.substeps
     links = NetworkLinks.for_scenario(scenario) if scenario.impairments != "none" else None
     for k in range(K + 1):
         Q[k] = q
@@ -100,7 +94,7 @@ def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) ->
         out = out_neighbour_term(W_into, y - ref) if laplacian else zeros
         if links is not None and laplacian:
             out = out + links.error_deviation(k, y - ref)
-        q = fs.advance(q, fs.round_constants(r[k], ref, out), tm.dt, tm.substeps)
+        q = fs.advance(q, fs.round_constants(r[k], ref, out), dt, substeps)
 
 
 def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:
@@ -114,9 +108,9 @@ def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:
                    "tuner.beta or timing.dt")
 
 
-def _trajectory(scenario, fs, Q, C, r, y_l, mode) -> Trajectory:
+def _trajectory(scenario, fs, Q, r, y_l, mode) -> Trajectory:
     tm = scenario.timing
-    sig = fs.signals(Q, C)
+    sig = fs.signals(Q, r)
     y = sig["y"]
     e = y - neighbour_reference(scenario.graph.adjacency, y.T, scenario.graph.leader_weights[:, None],
                                 y_l[None, :]).T
