@@ -216,7 +216,9 @@ class AgentNode(Node):
     def _watch(self):
         if not self.started or self.finished or self.realtime:
             return
-        if time.monotonic() - self.last_progress > self.cfg.timeout:
+        # before time starts (other hosts may still be starting) the start-up limit applies
+        limit = self.cfg.timeout if self.inbox or self.core.round else START_TIMEOUT
+        if time.monotonic() - self.last_progress > limit:
             k = self.core.round
             box = self.inbox.get(k, {})
             names = {"r": LEADER_R, "yl": LEADER_Y}
@@ -226,7 +228,7 @@ class AgentNode(Node):
                        + self.core.in_neighbours + [("e", j) for j in self.core.out_neighbours]
                        if key not in box]
             raise NodeFailure(f"{self.get_name()}: round {k}: nothing heard on "
-                              f"{', '.join(missing)} for {self.cfg.timeout:g} s")
+                              f"{', '.join(missing)} for {limit:g} s")
 
     def flush(self):
         wait_acked([self.pub_y, self.pub_state] + ([self.pub_e] if self.pub_e else []))

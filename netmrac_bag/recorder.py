@@ -20,7 +20,7 @@ from std_msgs.msg import Int64, String
 
 from netmrac_graph.errors import ConfigError
 from netmrac_graph.yamlfile import check_number
-from netmrac_wire import CLOCK, JOINT_STATE, PROGRESS, READY
+from netmrac_wire import CLOCK, JOINT_STATE, LEADER_R, PROGRESS, READY
 from netmrac_wire.codec import stamp_ns
 from netmrac_wire.node_tools import NodeFailure, matched, parameters_of, run_nodes, wait_acked
 from netmrac_wire.qos import data_qos, latched_qos
@@ -82,6 +82,7 @@ class RecorderNode(Node):
         self.reported = -1
         self.last_final = {t: -1 for t in self.topics}
         self.finished = False
+        self.time_started = False      # the leader's first round has arrived
         self.started = False
         self.created = time.monotonic()
         self.last_message = time.monotonic()
@@ -108,6 +109,7 @@ class RecorderNode(Node):
         now = time.time_ns()
         self.writer.write(self.channels[topic], data, now, now)
         self.last_message = time.monotonic()
+        self.time_started = self.time_started or topic == LEADER_R
         k = (stamp_ns(data) + self.delta_ns // 2) // self.delta_ns
         if k >= self.rounds:
             self.last_final[topic] = k
@@ -130,10 +132,12 @@ class RecorderNode(Node):
     def _watch(self):
         if self.finished or not self.sync:
             return
-        if time.monotonic() - self.last_message > self.timeout:
+        # before time starts (other hosts may still be starting) the start-up limit applies
+        limit = self.timeout if self.time_started else START_TIMEOUT
+        if time.monotonic() - self.last_message > limit:
             k = self.complete + 1
             missing = sorted(set(self.topics) - self.counts.get(k, set()))
-            raise NodeFailure(f"recorder: round {k} incomplete for {self.timeout:g} s: nothing "
+            raise NodeFailure(f"recorder: round {k} incomplete for {limit:g} s: nothing "
                               f"on {', '.join(missing)}")
 
     def flush(self):
