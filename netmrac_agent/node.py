@@ -29,6 +29,7 @@ from netmrac_wire.node_tools import (NodeFailure, check_ros_args, matched, missi
 from netmrac_wire.qos import data_qos, latched_qos
 
 from .core import AgentCore, sample_names
+from .impairments import agent_links
 from .params import agent_config
 
 START_TIMEOUT = 60.0   # s to get every publisher/subscription matched
@@ -80,6 +81,13 @@ class AgentNode(Node):
         for k in self.core.out_neighbours:
             self.subs.append(self._subscribe(agent_e(k), ("e", k), qos))
         self.inbox: dict[int, dict] = {}
+        # the impairment layer (netmrac_agent.impairments): what the agent hears of its inputs,
+        # the same seeded links the in-process simulation applies
+        self.links = None if cfg.impairments == "none" else agent_links(
+            cfg.impairments, agent_id, in_neighbours=self.core.in_neighbours,
+            hears_leader=self.core.hears_leader, out_neighbours=self.core.out_neighbours,
+            delta=cfg.delta)
+        self.heard: dict[int, dict] = {}
         self.latest: dict = {}
         self.e_sent = -1
         self.started = False
@@ -141,8 +149,12 @@ class AgentNode(Node):
             box = self.inbox.get(k)
             if box is None or not self._needed(box):
                 return
-            y_nb = {j: box[j] for j in self.core.in_neighbours}
-            y_l = box.get("yl", 0.0)
+            heard = self.heard.setdefault(k, {})
+            if "y" not in heard:          # each link is taken once per round, in order
+                heard["y"] = self._hear(k, box, [("y", j) for j in self.core.in_neighbours]
+                                        + ([("y", "leader")] if self.core.hears_leader else []))
+            y_nb = {j: heard["y"][("y", j)] for j in self.core.in_neighbours}
+            y_l = heard["y"].get(("y", "leader"), 0.0)
             if self.pub_e is not None:
                 if self.e_sent < k:
                     e = self.core.error(y_nb, y_l)
@@ -150,7 +162,9 @@ class AgentNode(Node):
                     self.e_sent = k
                 if not all(("e", j) in box for j in self.core.out_neighbours):
                     return
-            e_out = {j: box[("e", j)] for j in self.core.out_neighbours}
+            e_heard = self._hear(k, box, [("e", j) for j in self.core.out_neighbours])
+            e_out = {j: e_heard[("e", j)] for j in self.core.out_neighbours}
+            del self.heard[k]
             last = k >= self.rounds
             sample = self.core.step(box["r"], y_nb, y_l, e_out, advance=not last)
             del self.inbox[k]
@@ -162,6 +176,15 @@ class AgentNode(Node):
                 return
             self._check_finite(k + 1)
             self.pub_y.publish(self.codec_y.encode(stamp + self.delta_ns, [self.core.output()]))
+
+    def _hear(self, k: int, box: dict, keys: list) -> dict:
+        """Round k's values of ``keys`` as the agent hears them (through its links, if any)."""
+        box_key = {("y", "leader"): "yl"}
+        out = {}
+        for key in keys:
+            value = box[box_key.get(key, key[1] if key[0] == "y" else key)]
+            out[key] = value if self.links is None else self.links[key].take(k, value)
+        return out
 
     def _check_finite(self, k):
         if not self.core.finite():

@@ -16,9 +16,11 @@ Every parameter a follower needs is explicit (no hidden scenario file), so a use
         initial.theta: [0.0, 0.0, 0.0, 0.0]
         timing.dt: 0.001           timing.delta: 0.001          timing.rounds: 10000
         sync.window: 64            sync.timeout: 10.0
+        impairments: none          # or the scenario's impairments section as JSON text
 """
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from typing import Any, Mapping
 
@@ -56,6 +58,7 @@ class AgentConfig:
     rounds: int
     window: int
     timeout: float
+    impairments: Any = "none"     # "none" or netmrac_agent.impairments.Impairments
 
     @property
     def substeps(self) -> int:
@@ -83,6 +86,8 @@ def agent_parameters(scenario, agent_id: int, *, mode: str = "sync",
         "initial.theta": [float(v) for v in spec.theta0],
         "timing.dt": tm.dt, "timing.delta": tm.delta, "timing.rounds": tm.rounds,
         "sync.window": window, "sync.timeout": timeout,
+        "impairments": "none" if scenario.impairments == "none"
+        else json.dumps(scenario.impairments.to_dict()),
     }
 
 
@@ -96,7 +101,7 @@ KNOWN_KEYS = frozenset((
     "out_weights", "plant.num", "plant.den", "plant.x0", "disturbance.input",
     "disturbance.output", "filter.poles", "filter.input", "tuner.kind", "tuner.gamma",
     "tuner.beta", "tuner.mu", "adaptation.error", "adaptation.bias", "initial.theta",
-    "timing.dt", "timing.delta", "timing.rounds", "sync.window", "sync.timeout"))
+    "timing.dt", "timing.delta", "timing.rounds", "sync.window", "sync.timeout", "impairments"))
 
 
 def agent_config(params: Mapping[str, Any], source: str = "ros-params") -> AgentConfig:
@@ -179,7 +184,26 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params") -> Agent
     if abs(delta / dt - round(delta / dt)) > 1e-9 * delta / dt:
         raise ConfigError(source, "timing.delta", f"is {delta:g}, not a multiple of dt {dt:g}",
                           "k * dt")
+    rounds = integer("timing.rounds", 1)
     return AgentConfig(agent_id, m, choice("mode", MODES), dict(zip(ins, in_w)), leader_w,
-                       dict(zip(outs, out_w)), follower, ctrl, dt, delta,
-                       integer("timing.rounds", 1), integer("sync.window", 1),
-                       num("sync.timeout", low=0.0, low_open=True))
+                       dict(zip(outs, out_w)), follower, ctrl, dt, delta, rounds,
+                       integer("sync.window", 1), num("sync.timeout", low=0.0, low_open=True),
+                       _impairments(params.get("impairments", "none"), source, ctrl.error_form,
+                                    dt, delta, rounds))
+
+
+def _impairments(raw: Any, source: str, error_form: str, dt: float, delta: float, rounds: int):
+    """The ``impairments`` parameter: ``none`` or the scenario section as JSON text."""
+    from netmrac_graph.scenario import Timing, parse_impairments
+
+    if raw == "none":
+        return "none"
+    try:
+        section = json.loads(raw) if isinstance(raw, str) else None
+    except ValueError:
+        section = None
+    if not isinstance(section, dict):
+        raise ConfigError(source, "impairments", f"is {raw!r}",
+                          "none, or the scenario's impairments section as JSON text")
+    return parse_impairments(section, source, None, error_form,
+                             Timing(dt, delta, rounds * delta))

@@ -19,6 +19,7 @@ import numpy as np
 from netmrac_bag import JointStateColumns
 from netmrac_bag.reader import Bag, open_bag
 from netmrac_bag.run_files import read_run_files
+from netmrac_agent.coupling import consensus_error
 from netmrac_graph.errors import ConfigError
 from netmrac_graph.scenario import Scenario, scenario_from_texts
 from netmrac_sim.network import run_metadata
@@ -118,9 +119,17 @@ def load_run(path: str | os.PathLike[str] | Bag) -> RecordedRun:
     layers = scenario.graph.layers if scenario else np.ones(len(agents), int)
     mode = str(info.get("mode", "recorded"))
     meta = {**(run_metadata(scenario, mode) if scenario else {}), **info, "bag": source}
-    traj = Trajectory(rounds * delta, pick(LEADER_R)[:, 0], pick(LEADER_Y)[:, 0],
-                      np.stack([s["y"] for s in states.values()], axis=1),
-                      np.stack([s["e"] for s in states.values()], axis=1),
+    y = np.stack([s["y"] for s in states.values()], axis=1)
+    y_l = pick(LEADER_Y)[:, 0]
+    heard_e = np.stack([s["e"] for s in states.values()], axis=1)
+    if scenario is not None and len(agents) == scenario.m:
+        # e of Eq. 3 from the recorded outputs, as the simulation computes it; the nodes'
+        # own e (what they heard, through impaired links) stays available as extra["heard_e"]
+        e = consensus_error(scenario.graph.adjacency, scenario.graph.leader_weights, y, y_l)
+        extra["heard_e"] = heard_e
+    else:
+        e = heard_e
+    traj = Trajectory(rounds * delta, pick(LEADER_R)[:, 0], y_l, y, e,
                       np.stack([s["u"] for s in states.values()], axis=1),
                       theta, tuple(agents), layers, meta, extra)
     return RecordedRun(traj, scenario, info)

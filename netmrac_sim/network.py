@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from netmrac_agent.core import controller_params, follower_params
-from netmrac_agent.coupling import neighbour_reference, out_neighbour_term
+from netmrac_agent.coupling import consensus_error, neighbour_reference, out_neighbour_term
 from netmrac_agent.dynamics import FollowerSet
 from netmrac_agent.impairments import NetworkLinks
 from netmrac_graph.errors import RunError
@@ -112,8 +112,7 @@ def _trajectory(scenario, fs, Q, r, y_l, mode) -> Trajectory:
     tm = scenario.timing
     sig = fs.signals(Q, r)
     y = sig["y"]
-    e = y - neighbour_reference(scenario.graph.adjacency, y.T, scenario.graph.leader_weights[:, None],
-                                y_l[None, :]).T
+    e = consensus_error(scenario.graph.adjacency, scenario.graph.leader_weights, y, y_l)
     extra = {"xi": sig["xi"]} if sig["xi"] is not None else {}
     t = np.arange(tm.rounds + 1) * tm.delta
     return Trajectory(t, r, y_l, y, e, sig["u"], sig["theta"],

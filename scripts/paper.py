@@ -318,8 +318,10 @@ def main() -> int:
     out.mkdir(parents=True, exist_ok=True)
     forms = FORMS[args.error_form]
     if args.ros and (args.impairments or args.table == "tuners"):
-        raise ConfigError("--ros", "", "checks the T3/T2 cells only (the ROS nodes do not "
-                          "take impairments yet)", "--ros with --table t3 | t2 | all")
+        raise ConfigError("--ros", "", "checks the T3/T2 cells only (the sweeps are hundreds of "
+                          "runs; impaired ROS runs are checked by "
+                          "tests/netmrac_launch/test_impaired_sync.py)",
+                          "--ros with --table t3 | t2 | all")
     if args.defects:
         return run_defects(out)
     if args.impairments:
