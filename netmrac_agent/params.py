@@ -96,6 +96,48 @@ def without_empty_lists(params: dict) -> dict:
     return {k: v for k, v in params.items() if not (isinstance(v, list) and not v)}
 
 
+class ParamReader:
+    """Typed access to a node's ROS parameters; every rejection is one line naming the key.
+
+    ``known`` lists every parameter the node takes (a typo is an error, not ignored);
+    ``optional_lists`` are arrays a params file leaves out when empty.
+    """
+
+    def __init__(self, params: Mapping[str, Any], source: str, known, *,
+                 optional_lists=(), doc: str = "the node's params module"):
+        self.params, self.source, self.doc = params, source, doc
+        self.optional_lists = tuple(optional_lists)
+        unknown = sorted(set(params) - set(known))
+        if unknown:
+            raise ConfigError(source, unknown[0], "is not a known parameter",
+                              ", ".join(sorted(known)))
+
+    def get(self, key: str) -> Any:
+        if key in self.optional_lists and key not in self.params:
+            return []
+        if key not in self.params:
+            raise ConfigError(self.source, key, "is missing", f"see {self.doc}")
+        return self.params[key]
+
+    def num(self, key: str, **bounds) -> float:
+        return check_number(self.get(key), self.source, key, **bounds)
+
+    def numbers(self, key: str, min_len: int = 1) -> list[float]:
+        return check_numbers(list(self.get(key)), self.source, key, min_len=min_len)
+
+    def integer(self, key: str, low: int) -> int:
+        value = self.get(key)
+        if isinstance(value, bool) or not isinstance(value, int) or value < low:
+            raise ConfigError(self.source, key, f"is {value!r}", f"an integer >= {low}")
+        return value
+
+    def choice(self, key: str, choices) -> str:
+        value = self.get(key)
+        if value not in choices:
+            raise ConfigError(self.source, key, f"is {value!r}", " | ".join(choices))
+        return value
+
+
 KNOWN_KEYS = frozenset((
     "agent_id", "m", "mode", "in_neighbours", "in_weights", "leader_weight", "out_neighbours",
     "out_weights", "plant.num", "plant.den", "plant.x0", "disturbance.input",
@@ -107,27 +149,9 @@ KNOWN_KEYS = frozenset((
 def agent_config(params: Mapping[str, Any], source: str = "ros-params") -> AgentConfig:
     """Validate an agent's parameters (as read from ROS) into an :class:`AgentConfig`."""
 
-    def get(key: str) -> Any:
-        if key in OPTIONAL_LISTS and key not in params:
-            return []
-        if key not in params:
-            raise ConfigError(source, key, "is missing", "see netmrac_agent/params.py")
-        return params[key]
-
-    def num(key: str, **bounds) -> float:
-        return check_number(get(key), source, key, **bounds)
-
-    def integer(key: str, low: int) -> int:
-        value = get(key)
-        if isinstance(value, bool) or not isinstance(value, int) or value < low:
-            raise ConfigError(source, key, f"is {value!r}", f"an integer >= {low}")
-        return value
-
-    def choice(key: str, choices) -> str:
-        value = get(key)
-        if value not in choices:
-            raise ConfigError(source, key, f"is {value!r}", " | ".join(choices))
-        return value
+    rd = ParamReader(params, source, KNOWN_KEYS, optional_lists=OPTIONAL_LISTS,
+                     doc="netmrac_agent/params.py")
+    get, num, integer, choice = rd.get, rd.num, rd.integer, rd.choice
 
     def id_list(key: str, m: int) -> list[int]:
         ids = list(get(key))
@@ -136,10 +160,6 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params") -> Agent
                 raise ConfigError(source, key, f"holds {j!r}", f"agent ids 1..{m}")
         return ids
 
-    unknown = sorted(set(params) - KNOWN_KEYS)
-    if unknown:
-        raise ConfigError(source, unknown[0], "is not a known parameter",
-                          ", ".join(sorted(KNOWN_KEYS)))
     agent_id, m = integer("agent_id", 1), integer("m", 1)
     if agent_id > m:
         raise ConfigError(source, "agent_id", f"is {agent_id} but m = {m}", f"1..{m}")

@@ -17,10 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from netmrac_agent.params import DEFAULT_TIMEOUT, DEFAULT_WINDOW, MODES
+from netmrac_agent.params import DEFAULT_TIMEOUT, DEFAULT_WINDOW, MODES, ParamReader
 from netmrac_agent.plant import TransferFunction, assumption1_problems
 from netmrac_graph.errors import ConfigError
-from netmrac_graph.yamlfile import check_number, check_numbers
+from netmrac_graph.yamlfile import check_numbers
 
 from .reference import REFERENCE_KINDS, Reference, Sinusoid
 
@@ -72,24 +72,8 @@ KNOWN_KEYS = frozenset((
 
 
 def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader") -> LeaderConfig:
-    def get(key):
-        if key not in params:
-            raise ConfigError(source, key, "is missing", "see netmrac_leader/params.py")
-        return params[key]
-
-    def num(key, **kw):
-        return check_number(get(key), source, key, **kw)
-
-    def integer(key, low):
-        v = get(key)
-        if isinstance(v, bool) or not isinstance(v, int) or v < low:
-            raise ConfigError(source, key, f"is {v!r}", f"an integer >= {low}")
-        return v
-
-    unknown = sorted(set(params) - KNOWN_KEYS)
-    if unknown:
-        raise ConfigError(source, unknown[0], "is not a known parameter",
-                          ", ".join(sorted(KNOWN_KEYS)))
+    rd = ParamReader(params, source, KNOWN_KEYS, doc="netmrac_leader/params.py")
+    get, num, integer = rd.get, rd.num, rd.integer
     mode = get("mode")
     if mode not in MODES:
         raise ConfigError(source, "mode", f"is {mode!r}", " | ".join(MODES))

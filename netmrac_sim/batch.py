@@ -217,7 +217,7 @@ class _Group:
         that a non-finite value of one scenario reaching another through a dense product
         cannot retire a healthy one.
         """
-        fs, tm = self.fs, self.timing
+        tm = self.timing
         c = self._constants(k, q, r, y_l)
         for mb in self.members:
             if mb.diverged is not None:

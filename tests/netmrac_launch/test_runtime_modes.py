@@ -1,12 +1,10 @@
 """Realtime mode, nodes started by hand, failures and Ctrl-C -- all on real processes."""
-import os
 import signal
 import subprocess
 import sys
 import time
 
 import numpy as np
-import pytest
 import yaml
 from runtime_helpers import ROOT, write_case
 
