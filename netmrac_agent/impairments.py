@@ -162,6 +162,15 @@ class Link:
         """True when every value is used in the round it is sent."""
         return self.imp.trivial and self.silent_round is None
 
+    @property
+    def last_source(self) -> int:
+        """Send round of the value the last :meth:`take` returned (0 before any arrival)."""
+        return max(self._best, 0)
+
+    def lost(self, k: int) -> bool:
+        """True when the message sent at round k never arrives (dropped or silenced)."""
+        return bool(self.arrivals(k + 1)[k] >= NEVER)
+
     def arrivals(self, n: int) -> np.ndarray:
         """Arrival round of the messages sent at rounds 0..n-1 (:data:`NEVER` if lost)."""
         while self._arrival.size < n:

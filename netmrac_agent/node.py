@@ -56,6 +56,8 @@ class AgentNode(Node):
         fields = sample_names(p, self.core.set.has_xi)
         if self.realtime:
             fields += [f"age_{j}" for j in self._sources()] + ["missed"]
+            if cfg.impairments != "none":       # per-link losses of the impairment layer
+                fields += [f"drops_{j}" for j in self._sources()[1:]]
         self.codec_y = SampleCodec(name, ["y"])
         self.codec_e = SampleCodec(name, ["e"])
         self.codec_state = SampleCodec(name, fields)
@@ -88,6 +90,8 @@ class AgentNode(Node):
             hears_leader=self.core.hears_leader, out_neighbours=self.core.out_neighbours,
             delta=cfg.delta)
         self.heard: dict[int, dict] = {}
+        self.link_rounds: dict = {}       # realtime: round of each value pushed into a link
+        self.link_drops: dict = {}        # realtime: messages each link lost so far
         self.latest: dict = {}
         self.e_sent = -1
         self.started = False
@@ -211,9 +215,17 @@ class AgentNode(Node):
 
     def _realtime_round(self):
         k = self.core.round
-        ages, vals = [], {}
+        ages, vals, drops = [], {}, []
         for key in ["r"] + (["yl"] if self.core.hears_leader else []) + self.core.in_neighbours:
             kk, v = self.latest.get(key, (0, 0.0))
+            link = None if self.links is None or key == "r" else \
+                self.links[("y", "leader" if key == "yl" else key)]
+            if link is not None:      # the latest value goes through the impaired link
+                self.link_rounds.setdefault(key, []).append(kk)
+                v = link.take(k, v)
+                kk = self.link_rounds[key][link.last_source]
+                self.link_drops[key] = self.link_drops.get(key, 0) + int(link.lost(k))
+                drops.append(self.link_drops[key])
             vals[key] = v
             ages.append((k - kk) * self.cfg.delta)
         y_nb = {j: vals[j] for j in self.core.in_neighbours}
@@ -224,10 +236,12 @@ class AgentNode(Node):
         if self.pub_e is not None:
             self.pub_e.publish(self.codec_e.encode(stamp, [self.core.error(y_nb, y_l)]))
             e_out = {j: self.latest.get(("e", j), (0, 0.0))[1] for j in self.core.out_neighbours}
+            if self.links is not None:
+                e_out = {j: self.links[("e", j)].take(k, v) for j, v in e_out.items()}
         self.pub_y.publish(self.codec_y.encode(stamp, [self.core.output()]))
         sample = self.core.step(vals["r"], y_nb, y_l, e_out, advance=not last)
         self.pub_state.publish(self.codec_state.encode(stamp, sample.values() + ages
-                                                       + [self.missed]))
+                                                       + [self.missed] + drops))
         if last:
             self.finished = True
             print(f"{self.get_name()}: missed {self.missed} of {self.rounds + 1} deadlines",

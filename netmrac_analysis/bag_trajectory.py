@@ -116,6 +116,8 @@ def load_run(path: str | os.PathLike[str] | Bag) -> RecordedRun:
     if first.has_group("age_"):
         extra["age"] = {i: s.named_group("age_") for i, s in states.items()}
         extra["missed"] = np.stack([s["missed"] for s in states.values()], axis=1)
+    if first.has_group("drops_"):
+        extra["drops"] = {i: s.named_group("drops_") for i, s in states.items()}
     layers = scenario.graph.layers if scenario else np.ones(len(agents), int)
     mode = str(info.get("mode", "recorded"))
     meta = {**(run_metadata(scenario, mode) if scenario else {}), **info, "bag": source}

@@ -81,6 +81,11 @@ def _summary(result) -> None:
         print(f"realtime: missed deadlines per agent {missed.astype(int).tolist()}, neighbour "
               f"data age median {np.median(flat) * 1e3:.2f} ms, p99 "
               f"{np.percentile(flat, 99) * 1e3:.2f} ms")
+    if "drops" in traj.extra:
+        lost = {f"{i}<-{src}": int(v[-1]) for i, per in traj.extra["drops"].items()
+                for src, v in per.items()}
+        print("impairment layer: messages lost per link " + ", ".join(
+            f"{link} {n}" for link, n in lost.items()))
 
 
 if __name__ == "__main__":
