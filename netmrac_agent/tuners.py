@@ -6,8 +6,6 @@ Only the diagonal blocks of Eq. 22 are kept: agent i updates its own theta_i.
 """
 from __future__ import annotations
 
-import numpy as np
-
 TUNERS = ("gradient", "ht1", "ht2")
 
 
@@ -37,7 +35,3 @@ def uses_xi(kind: str) -> bool:
 
 def uses_norm(kind: str) -> bool:
     return kind != "gradient"
-
-
-__all__ = ["TUNERS", "TUNER_RATES", "gradient_rates", "ht1_rates", "ht2_rates", "uses_xi",
-           "uses_norm", "np"]
