@@ -1,16 +1,15 @@
 """Helpers for the multi-host tests: scenarios, launchers inside namespaces, bag checks."""
 from __future__ import annotations
 
-import re
 import subprocess
 import sys
-import threading
 import time
 from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 import yaml
+from launcher_output import OutputLines
 
 ROOT = Path(__file__).resolve().parents[2]
 PY = sys.executable
@@ -59,8 +58,6 @@ class Launcher:
                  extra: tuple[str, ...] = (), discovery: str = "subnet",
                  static_peers: str | None = None):
         self.host, self.only, self.out = host, only, out
-        self.lines: list[tuple[float, str]] = []
-        self._cond = threading.Condition()
         argv = [PY, str(LAUNCH), str(scenario), "--only", only, "--domain-id", str(domain_id),
                 "--discovery", discovery, "--out", str(out), *extra]
         if static_peers is not None:          # no CLI option: through the Python API
@@ -69,40 +66,22 @@ class Launcher:
         self.started = time.monotonic()
         self.proc = lab.popen(host, argv, cwd=ROOT, stdout=subprocess.PIPE,
                               stderr=subprocess.STDOUT, text=True, bufsize=1)
-        self._thread = threading.Thread(target=self._read, daemon=True)
-        self._thread.start()
+        self.out = OutputLines(self.proc)
 
-    def _read(self) -> None:
-        for line in self.proc.stdout:
-            with self._cond:
-                self.lines.append((time.monotonic(), line.rstrip("\n")))
-                self._cond.notify_all()
-        with self._cond:
-            self._cond.notify_all()
+    @property
+    def lines(self):
+        return self.out.lines
 
     def text(self) -> str:
-        with self._cond:
-            return "\n".join(line for _, line in self.lines)
+        return self.out.text()
 
     def find(self, pattern: str) -> tuple[float, str] | None:
-        rx = re.compile(pattern)
-        with self._cond:
-            return next(((t, ln) for t, ln in self.lines if rx.search(ln)), None)
+        return self.out.find(pattern)
 
     def wait_for(self, pattern: str, timeout: float) -> tuple[float, str]:
         """First output line matching ``pattern``; AssertionError after ``timeout`` or at exit."""
-        rx = re.compile(pattern)
-        deadline = time.monotonic() + timeout
-        with self._cond:
-            while True:
-                hit = next(((t, ln) for t, ln in self.lines if rx.search(ln)), None)
-                if hit:
-                    return hit
-                left = deadline - time.monotonic()
-                if left <= 0 or (self.proc.poll() is not None and not self._thread.is_alive()):
-                    raise AssertionError(f"{self.only}: no line matching {pattern!r} "
-                                         f"(exit {self.proc.poll()}):\n{self.text()}")
-                self._cond.wait(min(left, 0.5))
+        t, match = self.out.wait_for(pattern, timeout, what=self.only)
+        return t, match.string
 
     def wait(self, timeout: float) -> int:
         try:
@@ -110,7 +89,7 @@ class Launcher:
         except subprocess.TimeoutExpired:
             raise AssertionError(f"{self.only}: still running after {timeout:.0f} s:\n"
                                  f"{self.text()}") from None
-        self._thread.join(timeout=5)
+        self.out.join(timeout=5)
         return code
 
 

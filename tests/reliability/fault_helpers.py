@@ -5,12 +5,12 @@ import os
 import re
 import subprocess
 import sys
-import threading
-import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "netmrac_launch"))
 from runtime_helpers import ROOT, write_case  # noqa: E402
+
+from launcher_output import OutputLines  # noqa: E402
 
 __all__ = ["ROOT", "write_case", "Launcher", "children", "node_pid"]
 
@@ -23,42 +23,19 @@ class Launcher:
             [sys.executable, str(ROOT / "scripts/launch.py"), str(scenario), *args],
             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, cwd=ROOT,
             env={**os.environ, **(env or {})})
-        self.lines: list[tuple[float, str]] = []
-        self._cond = threading.Condition()
-        self._reader = threading.Thread(target=self._read, daemon=True)
-        self._reader.start()
+        self.out = OutputLines(self.proc)
 
-    def _read(self) -> None:
-        for line in self.proc.stdout:
-            with self._cond:
-                self.lines.append((time.monotonic(), line.rstrip("\n")))
-                self._cond.notify_all()
-        with self._cond:
-            self.lines.append((time.monotonic(), None))
-            self._cond.notify_all()
+    @property
+    def lines(self):
+        return self.out.lines
 
     @property
     def text(self) -> str:
-        return "\n".join(ln for _, ln in self.lines if ln is not None)
+        return self.out.text()
 
     def wait_for(self, pattern: str, timeout: float = 120.0) -> tuple[float, re.Match]:
         """(time, match) of the first line matching ``pattern``; fails on timeout or exit."""
-        rx = re.compile(pattern)
-        deadline = time.monotonic() + timeout
-        seen = 0
-        with self._cond:
-            while True:
-                for t, line in self.lines[seen:]:
-                    if line is None:
-                        raise AssertionError(f"launcher ended before {pattern!r}:\n{self.text}")
-                    m = rx.search(line)
-                    if m:
-                        return t, m
-                seen = len(self.lines)
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    raise AssertionError(f"no {pattern!r} within {timeout} s:\n{self.text}")
-                self._cond.wait(min(left, 0.5))
+        return self.out.wait_for(pattern, timeout)
 
     def wait(self, timeout: float = 90.0) -> int:
         try:
@@ -66,7 +43,7 @@ class Launcher:
         except subprocess.TimeoutExpired:
             self.kill()
             raise
-        self._reader.join(timeout=10)
+        self.out.join(timeout=10)
         return code
 
     def kill(self) -> None:
