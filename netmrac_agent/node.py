@@ -94,6 +94,7 @@ class AgentNode(Node):
         self.link_drops: dict = {}        # realtime: messages each link lost so far
         self.latest: dict = {}
         self.e_sent = -1
+        self.y0_sent = False
         self.started = False
         self.created = time.monotonic()
         self.last_progress = time.monotonic()
@@ -126,8 +127,6 @@ class AgentNode(Node):
         self.started = True
         self.match_timer.cancel()
         self.pub_ready.publish(String(data=self.get_name()))
-        if not self.realtime:
-            self.pub_y.publish(self.codec_y.encode(0, [self.core.output()]))
         print(f"READY {self.get_name()}", flush=True)
         self.last_progress = time.monotonic()
 
@@ -140,6 +139,12 @@ class AgentNode(Node):
             return
         if k < self.core.round:
             return            # a duplicate of a round already taken (cannot happen with DDS)
+        if not self.y0_sent:
+            # y(t_0) goes out once time has started (the leader's first round arrives only
+            # after every node is ready): a writer can see a subscriber before that reader
+            # has matched the writer, and a sample sent in between is lost to it
+            self.y0_sent = True
+            self.pub_y.publish(self.codec_y.encode(0, [self.core.output()]))
         self.inbox.setdefault(k, {})[key] = value
         self._advance_sync()
 

@@ -44,6 +44,7 @@ STAMPED_TYPES = (JOINT_STATE, CLOCK_TYPE)
 """Types whose serialized bytes 4..12 are a time (``header.stamp`` / ``clock``)."""
 ACK_TIMEOUT = 5.0       # s to wait for the last messages to be acknowledged
 POLL = 0.05             # s between subscriber-count checks
+SETTLE_S = 0.5          # s for the subscribers to match the publishers back (see below)
 _CDR_LE = b"\x00\x01\x00\x00"     # encapsulation: plain CDR, little endian
 _TIME = struct.Struct("<iI")        # builtin_interfaces/Time: sec, nanosec
 
@@ -170,6 +171,9 @@ class Player:
             missing = [f"{p.topic_name} ({p.get_subscription_count()}/{need})"
                        for p in self.all_publishers() if p.get_subscription_count() < need]
             if not missing:
+                # a writer sees a subscription before that reader has matched the writer; a
+                # sample sent in between is lost to a volatile reader, so let discovery settle
+                time.sleep(SETTLE_S)
                 return
             if time.monotonic() > deadline:
                 raise RunError(f"replay: not {need} subscriber(s) within "
