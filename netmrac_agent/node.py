@@ -220,6 +220,7 @@ class AgentNode(Node):
 
     def _realtime_round(self):
         k = self.core.round
+        now = time.monotonic()
         ages, vals, drops = [], {}, []
         for key in ["r"] + (["yl"] if self.core.hears_leader else []) + self.core.in_neighbours:
             kk, v = self.latest.get(key, (0, 0.0))
@@ -232,7 +233,9 @@ class AgentNode(Node):
                 self.link_drops[key] = self.link_drops.get(key, 0) + int(link.lost(k))
                 drops.append(self.link_drops[key])
             vals[key] = v
-            ages.append((k - kk) * self.cfg.delta)
+            # age: wall time since the sample's round began (every node counts rounds from the
+            # leader's start, and nobody publishes round kk before it is due, so age >= 0)
+            ages.append(now - (self.t0_wall + kk * self.cfg.delta))
         y_nb = {j: vals[j] for j in self.core.in_neighbours}
         last = k >= self.rounds
         y_l = vals.get("yl", 0.0)

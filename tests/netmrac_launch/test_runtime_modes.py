@@ -28,7 +28,7 @@ def test_realtime_run_completes_and_records_ages(tmp_path):
     assert set(ages) == {1, 2, 3}
     assert set(ages[1]) == {"r", "leader", "2", "3"}
     flat = np.concatenate([a for per in ages.values() for a in per.values()])
-    assert flat.min() >= -2 * scenario.timing.delta and np.median(flat) < 0.2
+    assert flat.min() >= -1e-3 and np.median(flat) < 0.2
     assert "missed" in traj.extra
 
 
