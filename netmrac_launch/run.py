@@ -254,9 +254,9 @@ RECORDER_GRACE = 5.0     # s the recorder may take to write the last samples aft
 def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
     """Start everything, wait for the end; 0, 130 (interrupted) or 1 (a node failed).
 
-    In sync mode the recorder ends by itself once it holds every round. In realtime mode a
-    sample may be missing for good (a round skipped by a late node is still published, but a
-    node may end first), so once every other node has ended the recorder gets
+    In sync mode the recorder ends by itself once it holds every round, and the leader ends
+    after it. In realtime mode a sample may be missing for good (a node may end first). So
+    once the leader has ended well, whatever still runs (recorder, agents) gets
     ``RECORDER_GRACE`` s and is then stopped with SIGINT, which closes the bag.
     """
     try:
@@ -278,11 +278,14 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
         running = sup.running()
         if not running:
             return 0, []
-        if running == ["recorder"]:
+        if "leader" in sup.names() and "leader" not in running and \
+                sup.returncode("leader") == 0 and \
+                all(n == "recorder" or n.startswith("agent") for n in running):
             grace_end = grace_end if grace_end is not None else time.monotonic() + RECORDER_GRACE
             if time.monotonic() > grace_end:
-                print("netmrac: every node has ended; stopping the recorder", flush=True)
+                print(f"netmrac: the leader has ended; stopping {', '.join(running)}",
+                      flush=True)
                 codes = sup.stop()
-                return (0, []) if codes.get("recorder") in (0, 130, -2) else \
-                    (1, [("recorder", codes.get("recorder"))])
+                bad = [(n, codes.get(n)) for n in running if codes.get(n) not in (0, 130, -2)]
+                return (0, []) if not bad else (1, bad)
         time.sleep(0.1)

@@ -3,12 +3,14 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 from typing import Callable, Iterable
 
 from netmrac_graph.errors import ConfigError, NetmracError
 
 
+EXIT_GRACE = 10.0    # s the rclpy teardown of a finished node may take before it is cut short
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
 CREATED_LINE = "netmrac: created"
 """Printed by :func:`run_nodes` once every node of the process exists (the launcher's sign
@@ -167,6 +169,10 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
     except (KeyboardInterrupt, ExternalShutdownException, RCLError):
         code = 130
     finally:
+        # a hung teardown must not keep a finished node alive: exit after EXIT_GRACE s anyway
+        guard = threading.Timer(EXIT_GRACE, lambda: os._exit(code))
+        guard.daemon = True
+        guard.start()
         for node in nodes:
             try:
                 node.close()

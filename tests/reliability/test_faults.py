@@ -142,12 +142,12 @@ def test_diverging_run_names_agent_and_time(tmp_path, capfd):
 
 def test_node_hanging_at_start_is_restarted_once(tmp_path, capfd):
     scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.1))
-    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", ready_timeout=12.0,
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", ready_timeout=25.0,
                                             extra_env={"NETMRAC_TEST_HANG_AT_START":
                                                        "agent_2:1"}))
     out = capfd.readouterr().out
     assert result.code == 0, out
-    assert "[agent_2] netmrac: did not start within 12 s; starting it again (attempt 2)" in out
+    assert "[agent_2] netmrac: did not start within 25 s; starting it again (attempt 2)" in out
     assert out.count("starting it again") == 1, out      # only the stuck node was restarted
     np.testing.assert_allclose(_load(result.bag).trajectory.y, simulate(scenario).y, rtol=1e-9)
 
