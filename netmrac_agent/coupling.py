@@ -5,7 +5,10 @@ serve one node (a single row) and the whole network (the adjacency matrix A_m).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+import scipy.sparse as sp
 
 
 def neighbour_reference(weights: np.ndarray, y: np.ndarray, leader_weights, y_leader):
@@ -26,3 +29,45 @@ def out_neighbour_term(weights_into: np.ndarray, e: np.ndarray):
     ``weights_into`` rows are w_ki over all k, i.e. column i of A_m (A_m^T for the network).
     """
     return weights_into @ e
+
+
+@dataclass(frozen=True)
+class RoundConstantMap:
+    """A set's round constants under perfect links, c = cb + kr r + kl y_l + M q.
+
+    With y = Cy q + cy, ref = W y + a_l y_l (Eq. 3) and out = W^T (y - ref) (Laplacian form,
+    Eq. 22), the constants c0 + Kh [r; ref; out] of
+    :meth:`~netmrac_agent.dynamics.FollowerSet.round_constants` are affine in the state.
+    ``M`` is sparse (it grows with the set).
+    """
+
+    M: sp.csr_array
+    cb: np.ndarray
+    kr: np.ndarray
+    kl: np.ndarray
+
+    def at(self, q: np.ndarray, r: float, y_leader: float) -> np.ndarray:
+        return self.cb + r * self.kr + y_leader * self.kl + self.M @ q
+
+
+def round_constant_map(fs, weights, leader_weights, laplacian: bool) -> RoundConstantMap:
+    """The :class:`RoundConstantMap` of the FollowerSet ``fs`` whose agents hear each other
+    with ``weights`` (A_m, dense or sparse) and the leader with ``leader_weights``; built by
+    applying the functions above to the affine parts of y."""
+    W = sp.csr_array(weights)
+    Cy, cy = sp.csr_array(fs.Cy), fs.cy
+    n = fs.count
+    Kh = sp.csr_array(fs.Kh)
+    Kref, Kout = Kh[:, 1:1 + n], Kh[:, 1 + n:]
+    a_l = np.asarray(leader_weights, dtype=float)
+    # ref = ref_q q + ref_c + ref_l y_l
+    ref_q = sp.csr_array(neighbour_reference(W, Cy, 0.0, 0.0))
+    ref_c = neighbour_reference(W, cy, 0.0, 0.0)
+    ref_l = neighbour_reference(W, np.zeros(n), a_l, 1.0)
+    M, cb, kl = Kref @ ref_q, fs.c0 + Kref @ ref_c, Kref @ ref_l
+    if laplacian:
+        W_into = W.T.tocsr()
+        M = M + Kout @ sp.csr_array(out_neighbour_term(W_into, Cy - ref_q))
+        cb = cb + Kout @ out_neighbour_term(W_into, cy - ref_c)
+        kl = kl + Kout @ out_neighbour_term(W_into, -ref_l)
+    return RoundConstantMap(sp.csr_array(M), cb, fs.Kh[:, 0].copy(), kl)

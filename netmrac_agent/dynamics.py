@@ -15,9 +15,11 @@ set evolves autonomously:
 
 with held inputs h = (r, ref_i = sum_j w_ij y_j + w_il y_l, out_i = sum_k w_ki e_k). Stacking
 the states q = [s, theta, xi] (s = all [x_i, z_i, w_i]), every linear relation is one matrix:
-``K q + c(h)`` yields [eta; -gamma sign(k_p) g (per entry); linear part of s'], and the
-bilinear terms are element-wise products. That keeps an RK4 stage at ~10 numpy calls
-whatever m is (dense matrices for small sets, sparse for large).
+``K s + c(h)`` yields [eta; -gamma sign(k_p) g_i (a row per agent); linear part of s'], and
+the bilinear terms are element-wise products. :class:`RK4Stepper` integrates in preallocated
+buffers, so an RK4 stage is ~9 numpy calls whatever m is (dense matrices for small sets,
+sparse for large). A round's constants c(h) are affine in what the agents hear
+(:func:`netmrac_agent.coupling.round_constant_map` for the whole network).
 """
 from __future__ import annotations
 
@@ -84,7 +86,7 @@ class FollowerSet:
         self.ns, self.np = ns, npar
         self.has_xi = uses_xi(ctrl.tuner)
         self.nq = ns + npar * (2 if self.has_xi else 1)
-        rows = 2 * npar + ns                                 # [eta; g-forcing; s' linear]
+        rows = npar + count + ns                             # [eta; g-factor; s' linear]
         K = np.zeros((rows, self.nq))
         c0 = np.zeros(rows)
         Kh = np.zeros((rows, 1 + 2 * count))                 # h = [r, ref_1.., out_1..]
@@ -97,8 +99,8 @@ class FollowerSet:
             A, B, C = controllable_canonical(f.plant)
             xs = a * self.local_size                         # column of x_a
             zs, ws = xs + n, xs + n + nf
-            e0, g0 = a * self.p, npar + a * self.p           # rows of eta_a and of g-forcing
-            s0 = 2 * npar + xs                               # rows of x_a'
+            e0, g0 = a * self.p, npar + a                    # rows of eta_a and of g-factor
+            s0 = npar + count + xs                           # rows of x_a'
             vu, vy = f.input_disturbance, f.output_disturbance
             # output y_a = C x_a + v_y
             Cy[a, xs:xs + n] = C
@@ -111,13 +113,12 @@ class FollowerSet:
             c0[e0 + 1 + 2 * nf] = vy
             if ctrl.bias:
                 c0[e0 + self.p - 1] = 1.0
-            # forcing factor -gamma sign(k_p) g_a, one row per regressor entry  (Eq. 22)
+            # the factor -gamma sign(k_p) g_a of the gradient direction          (Eq. 22)
             scale = -ctrl.gamma * f.kp_sign
-            gr = slice(g0, g0 + self.p)
-            K[gr, xs:xs + n] = scale * C
-            c0[gr] = scale * vy
-            Kh[gr, 1 + a] = -scale                           # - ref_a        (Eq. 3)
-            Kh[gr, 1 + count + a] = -scale * lap             # - sum_k w_ka e_k (L_m^T e)
+            K[g0, xs:xs + n] = scale * C
+            c0[g0] = scale * vy
+            Kh[g0, 1 + a] = -scale                           # - ref_a        (Eq. 3)
+            Kh[g0, 1 + count + a] = -scale * lap             # - sum_k w_ka e_k (L_m^T e)
             # plant x' = A x + B (u + v_u)                                    (Eq. 1)
             K[s0:s0 + n, xs:xs + n] = A
             c0[s0:s0 + n] = B * vu
@@ -137,77 +138,62 @@ class FollowerSet:
                 q0[ns + npar + e0:ns + npar + e0 + self.p] = f.theta0   # xi(0) = theta(0)
         # N = 1 + mu * (sum of eta^2 over the agent, or over the whole network)
         if ctrl.norm_scope == "agent":
-            Mn = ctrl.mu * np.kron(np.eye(count), np.ones((self.p, self.p)))
+            Un = np.kron(np.eye(count), np.ones((1, self.p)))
         else:
-            Mn = np.full((npar, npar), ctrl.mu)
+            Un = np.ones((1, npar))
         # only s = [x, z, w] enters the linear part: the gain columns of K are zero
         K = np.ascontiguousarray(K[:, :ns])
-        self._sparse = ns > SPARSE_ABOVE
-        conv = (lambda M: sp.csr_array(M)) if self._sparse else (lambda M: M)
-        self.K, self.BS, self.Mn = conv(K), conv(BS), conv(Mn)
-        self.K_dense, self.c0, self.Kh, self.Cy, self.cy = K, c0, Kh, Cy, cy
+        self.sparse = ns > SPARSE_ABOVE
+        self.K_dense, self.BS_dense, self.c0, self.Kh, self.Cy, self.cy = K, BS, c0, Kh, Cy, cy
+        self.K = sp.csr_array(K) if self.sparse else K
+        self.norm_sums = ctrl.mu * Un          # N - 1 = (mu U)(eta * eta), one row per N
+        self.rows = rows
         self.q0 = q0
         self._rates = TUNER_RATES[ctrl.tuner]
-        self._beta = ctrl.beta
-        self._needs_norm = uses_norm(ctrl.tuner)
-        self._derivative = self._make_derivative()
+        # N = 1 exactly when mu = 0: then it is not computed (HT2 = HT1 there)
+        self._needs_norm = uses_norm(ctrl.tuner) and ctrl.mu != 0.0
+        self._steppers: dict[float, RK4Stepper] = {}
+        self._unit_rate: _ScaledRate | None = None
 
     # -- per round -------------------------------------------------------------------------
     def round_constants(self, r: float, ref: np.ndarray, out: np.ndarray | None = None):
-        """The constant term c(h) of ``K q + c`` for one round of held inputs."""
+        """The constant term c(h) of ``K s + c`` for one round of held inputs."""
         if out is None:
             out = np.zeros(self.count)
         return self.c0 + self.Kh @ np.concatenate(((r,), ref, out))
 
     def outputs(self, q: np.ndarray) -> np.ndarray:
         """y_i = C_i x_i + v_y for every agent of the set (Eq. 1)."""
-        return self.Cy @ q + self.cy
+        return self.Cy.dot(q) + self.cy
+
+    def constant_rows(self, agents: np.ndarray) -> np.ndarray:
+        """Rows of the round constants that belong to the set's agents ``agents`` (0-based)."""
+        eta = (agents[:, None] * self.p + np.arange(self.p)).ravel()
+        s = (agents[:, None] * self.local_size + np.arange(self.local_size)).ravel()
+        return np.concatenate((eta, self.np + agents, self.np + self.count + s))
 
     # -- dynamics --------------------------------------------------------------------------
     def derivative(self, q: np.ndarray, c: np.ndarray) -> np.ndarray:
         """dq/dt for held-input constants ``c`` (see the module docstring)."""
-        return self._derivative(q, c)
+        if self._unit_rate is None:
+            self._unit_rate = _ScaledRate(self, 1.0)
+        return self._unit_rate.evaluate(q, c)
 
-    def _make_derivative(self):
-        """The derivative as a closure over its matrices and slices (an RK4 stage is ~10 numpy
-        calls, so attribute look-ups are a visible share of it)."""
-        K, BS, Mn, rates, beta = self.K, self.BS, self.Mn, self._rates, self._beta
-        s_part, theta_part, xi_part = slice(0, self.ns), slice(self.ns, self.ns + self.np), \
-            slice(self.ns + self.np, None)
-        eta_rows, g_rows, s_rows = slice(0, self.np), slice(self.np, 2 * self.np), \
-            slice(2 * self.np, None)
-        concatenate = np.concatenate
-
-        if not self.has_xi:
-            def derivative(q, c):
-                v = K @ q[s_part] + c
-                eta = v[eta_rows]
-                # u_i = theta_i^T eta_i enters through B and vartheta; theta' = -gamma sgn g eta
-                return concatenate((v[s_rows] + BS @ (q[theta_part] * eta), v[g_rows] * eta))
-            return derivative
-
-        needs_norm = self._needs_norm
-
-        def derivative(q, c):
-            v = K @ q[s_part] + c
-            eta = v[eta_rows]
-            theta = q[theta_part]
-            norm = 1.0 + Mn @ (eta * eta) if needs_norm else 1.0
-            dtheta, dxi = rates(v[g_rows] * eta, theta, q[xi_part], norm, beta)
-            return concatenate((v[s_rows] + BS @ (theta * eta), dtheta, dxi))
-        return derivative
+    def stepper(self, dt: float) -> "RK4Stepper":
+        """The (cached) RK4 integrator of this set with step ``dt``."""
+        st = self._steppers.get(dt)
+        if st is None:
+            st = self._steppers[dt] = RK4Stepper(self, dt)
+        return st
 
     def advance(self, q: np.ndarray, c: np.ndarray, dt: float, steps: int) -> np.ndarray:
         """``steps`` classical RK4 steps of size dt with the round's held inputs."""
-        f = self._derivative
-        half, sixth = 0.5 * dt, dt / 6.0
+        st = self.stepper(dt)
+        st.load(q)
+        st.set_constants(c)
         for _ in range(steps):
-            k1 = f(q, c)
-            k2 = f(q + half * k1, c)
-            k3 = f(q + half * k2, c)
-            k4 = f(q + dt * k3, c)
-            q = q + sixth * (k1 + 2.0 * (k2 + k3) + k4)
-        return q
+            st.step()
+        return st.q.copy()
 
     def sample(self, q: np.ndarray, c: np.ndarray):
         """(y, u, theta, xi) of one state ``q`` with round constants ``c`` (cheap, per round)."""
@@ -216,7 +202,7 @@ class FollowerSet:
         theta = q[ns:ns + npar]
         u = (theta * eta).reshape(count, p).sum(axis=1)
         xi = q[ns + npar:].reshape(count, p) if self.has_xi else None
-        return self.Cy @ q + self.cy, u, theta.reshape(count, p), xi
+        return self.Cy.dot(q) + self.cy, u, theta.reshape(count, p), xi
 
     # -- signals for recording ---------------------------------------------------------------
     def signals(self, Q: np.ndarray, r: np.ndarray) -> dict[str, np.ndarray]:
@@ -234,3 +220,143 @@ class FollowerSet:
         return {"y": Q @ self.Cy.T + self.cy, "u": (theta * eta).sum(axis=2), "eta": eta,
                 "theta": theta,
                 "xi": Q[:, ns + npar:].reshape(-1, count, p) if self.has_xi else None}
+
+
+class _ScaledRate:
+    """``scale * f(state)`` of a set, evaluated into preallocated buffers.
+
+    The rows of the round constants that are not regressor rows, B, vartheta and beta are
+    multiplied by ``scale`` once (the RK4 stepper uses dt/2, so that a stage is one evaluation
+    and one addition). The constant term rides on the matrix product: the state buffers carry
+    a leading 1 and the first column of [c | K] holds the constants.
+    """
+
+    def __init__(self, fs: FollowerSet, scale: float):
+        self.fs = fs
+        rows, ns, npar = fs.rows, fs.ns, fs.np
+        self.row_scale = np.full(rows, float(scale))
+        self.row_scale[:npar] = 1.0
+        K = fs.K_dense * self.row_scale[:, None]
+        BS = scale * fs.BS_dense
+        # [1 | mu U]: N = 1 + mu eta^T eta from [1, eta * eta] in one product
+        norm_sums = np.hstack((np.ones((fs.norm_sums.shape[0], 1)), fs.norm_sums))
+        if fs.sparse:
+            self.constants = consts = np.zeros(rows)
+            Ks, BSs, Un = sp.csr_array(K), sp.csr_array(BS), sp.csr_array(norm_sums)
+
+            def kdot(x, out):
+                np.add(Ks @ x[1:], consts, out)
+
+            def bdot(x, out):
+                out[...] = BSs @ x
+
+            def ndot(x, out):
+                out[...] = Un @ x
+        else:
+            KcT = np.empty((1 + ns, rows))       # [c | K] transposed: row 0 holds c
+            KcT[0] = 0.0
+            KcT[1:] = K.T
+            self.constants = KcT[0]
+            kdot, bdot, ndot = KcT.T.dot, BS.dot, norm_sums.dot
+        self._products = kdot, bdot, ndot
+        self.beta = np.array(scale * fs.ctrl.beta)   # 0-d: the cheapest operand of a ufunc
+
+    def set_constants(self, c: np.ndarray) -> None:
+        """Take the round constants ``c`` of :meth:`FollowerSet.round_constants`."""
+        np.multiply(c, self.row_scale, self.constants)
+
+    def bind(self, mem: np.ndarray, out: np.ndarray):
+        """A no-argument function writing ``scale * f`` of the state ``mem[1:]`` into ``out``
+        (``mem[0]`` must be 1)."""
+        fs = self.fs
+        ns, npar, count, p = fs.ns, fs.np, fs.count, fs.p
+        kdot, bdot, ndot = self._products
+        s_aug = mem[:1 + ns]
+        theta_flat = mem[1 + ns:1 + ns + npar]
+        theta = theta_flat.reshape(count, p)
+        xi = mem[1 + ns + npar:].reshape(count, p) if fs.has_xi else None
+        d_s = out[:ns]
+        d_theta = out[ns:ns + npar].reshape(count, p)
+        d_xi = out[ns + npar:].reshape(count, p) if fs.has_xi else None
+        v = np.empty(fs.rows)
+        eta = v[:npar]
+        eta2 = eta.reshape(count, p)
+        g = v[npar:npar + count].reshape(count, 1)
+        lin = v[npar + count:]
+        te, bs, tmp = np.empty(npar), np.empty(ns), np.empty((count, p))
+        rates, beta = fs._rates, self.beta
+        multiply, add = np.multiply, np.add
+
+        if not fs._needs_norm:
+            def rate():
+                kdot(s_aug, v)                       # eta, g-factor, linear part of s'
+                multiply(theta_flat, eta, te)        # u_i = theta_i^T eta_i ...
+                bdot(te, bs)                         # ... through B and vartheta
+                add(lin, bs, d_s)
+                rates(g, eta2, theta, xi, None, beta, d_theta, d_xi, tmp)
+            return rate
+
+        ee_mem = np.ones(1 + npar)                   # [1, eta * eta]: N in one product
+        ee = ee_mem[1:]
+        norm = np.empty(fs.norm_sums.shape[0])
+        norm2 = norm.reshape(-1, 1)
+
+        def rate():
+            kdot(s_aug, v)
+            multiply(theta_flat, eta, te)
+            bdot(te, bs)
+            add(lin, bs, d_s)
+            multiply(eta, eta, ee)
+            ndot(ee_mem, norm)                       # N = 1 + mu eta^T eta
+            rates(g, eta2, theta, xi, norm2, beta, d_theta, d_xi, tmp)
+        return rate
+
+    def evaluate(self, q: np.ndarray, c: np.ndarray) -> np.ndarray:
+        """``scale * f(q)`` for round constants ``c`` as a new array (not for hot loops)."""
+        mem = np.concatenate(((1.0,), q))
+        out = np.empty(self.fs.nq)
+        self.set_constants(c)
+        self.bind(mem, out)()
+        return out
+
+
+class RK4Stepper:
+    """Classical RK4 with step dt of a :class:`FollowerSet`, in preallocated buffers.
+
+    With a_j = (dt/2) f(stage j): stages q, q + a1, q + a2, q + 2 a3, and
+    q' = q + (a1 + 2 a2 + 2 a3 + a4) / 3. The state lives in :attr:`q` (a view, updated in
+    place by :meth:`step`); :meth:`set_constants` takes a round's held inputs, or a caller
+    that builds them itself writes ``row_scale * c`` into :attr:`constants`.
+    """
+
+    def __init__(self, fs: FollowerSet, dt: float):
+        self.dt = dt
+        rate = _ScaledRate(fs, 0.5 * dt)
+        self.constants, self.row_scale = rate.constants, rate.row_scale
+        self.set_constants = rate.set_constants
+        q_mem, s_mem = np.zeros(1 + fs.nq), np.zeros(1 + fs.nq)
+        q_mem[0] = s_mem[0] = 1.0
+        self.q = q = q_mem[1:]
+        stage = s_mem[1:]
+        a = np.empty((4, fs.nq))
+        a1, a2, a3 = a[0], a[1], a[2]
+        weights = np.array([1.0, 2.0, 2.0, 1.0]) / 3.0
+        f1, f2, f3, f4 = (rate.bind(q_mem, a[0]), rate.bind(s_mem, a[1]),
+                          rate.bind(s_mem, a[2]), rate.bind(s_mem, a[3]))
+        add, multiply, dot = np.add, np.multiply, np.dot
+
+        def step():
+            f1()
+            add(q, a1, stage)
+            f2()
+            add(q, a2, stage)
+            f3()
+            multiply(a3, 2.0, stage)
+            add(stage, q, stage)
+            f4()
+            dot(weights, a, stage)
+            add(q, stage, q)
+        self.step = step
+
+    def load(self, q: np.ndarray) -> None:
+        np.copyto(self.q, q)

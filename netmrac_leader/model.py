@@ -52,8 +52,8 @@ class LeaderModel:
         record = [] if record_every else None
         for k in range(steps):
             if record_every and k % record_every == 0:
-                record.append(C @ x)
-            x = M @ x + forcing[k]
+                record.append(C.dot(x))
+            x = M.dot(x) + forcing[k]
         if record_every:
             record.append(C @ x)
         self.x = x

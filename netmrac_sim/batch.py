@@ -20,7 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from netmrac_agent.core import controller_params, follower_params
-from netmrac_agent.coupling import neighbour_reference
+from netmrac_agent.coupling import neighbour_reference, round_constant_map
 from netmrac_agent.dynamics import FollowerSet
 from netmrac_agent.impairments import NetworkLinks, scenario_links
 from netmrac_graph.errors import RunError
@@ -115,15 +115,10 @@ class _Member:
 class _Group:
     """Scenarios of one group key stacked into one FollowerSet with block-diagonal coupling.
 
-    The set's round constants c = c0 + Kh [r; ref; out] (see netmrac_agent.dynamics) are
-    affine in the state q for perfect links: with y = Cy q + cy, ref = W y + a_l y_l (Eq. 3)
-    and out = W^T (y - ref) (Laplacian form, Eq. 22),
-
-        c = cb + kr r + kl y_l + M q,   M = G Cy,  cb = c0 + G cy,
-        G = Kref W + Kout W^T (I - W),  kl = Kref a_l - Kout W^T a_l,
-
-    one sparse product per round whatever the batch size. Impaired links add what the
-    agents hear wrongly: ref += dy, out += de - W^T dy (netmrac_agent.impairments).
+    The set's round constants are affine in the state for perfect links (one sparse product
+    per round whatever the batch size, :class:`~netmrac_agent.coupling.RoundConstantMap`).
+    Impaired links add what the agents hear wrongly: ref += dy, out += de - W^T dy
+    (netmrac_agent.impairments).
     """
 
     def __init__(self, scenarios: list):
@@ -138,16 +133,8 @@ class _Group:
         # the set's own matrices (round_constants, outputs), held sparse: they grow with the batch
         Kh, self.Cy = sp.csr_array(fs.Kh), sp.csr_array(fs.Cy)
         n = fs.count
-        self.kr = fs.Kh[:, 0]
         self.Kref, self.Kout = Kh[:, 1:1 + n], Kh[:, 1 + n:]
-        G = self.Kref @ self.W
-        kl = self.Kref @ self.a_l
-        if self.laplacian:
-            G = G + self.Kout @ (self.W_into @ (sp.eye_array(n, format="csr") - self.W))
-            kl = kl - self.Kout @ (self.W_into @ self.a_l)
-        self.M = sp.csr_array(G @ self.Cy)
-        self.cb = fs.c0 + G @ fs.cy
-        self.kl = kl
+        self.map = round_constant_map(fs, self.W, self.a_l, self.laplacian)
         self.members, offset = [], 0
         links = []
         for s in scenarios:
@@ -168,7 +155,7 @@ class _Group:
 
     def _constants(self, k: int, q: np.ndarray, r: np.ndarray, y_l: np.ndarray) -> np.ndarray:
         """Round-k held inputs of every agent (Eq. 3, Eq. 22) as the set's constant term."""
-        c = self.cb + r[k] * self.kr + y_l[k] * self.kl + self.M @ q
+        c = self.map.at(q, r[k], y_l[k])
         if self.links is None:
             return c
         y = self.Cy @ q + self.fs.cy
@@ -241,8 +228,4 @@ class _Group:
 
     def _single_constants(self, mb: _Member, c: np.ndarray) -> np.ndarray:
         """The rows of the stacked constants ``c`` that belong to member ``mb``."""
-        fs, p, m = self.fs, self.fs.p, mb.scenario.m
-        eta = np.arange(mb.offset * p, (mb.offset + m) * p)
-        s_rows = 2 * fs.np + np.arange(mb.offset * fs.local_size,
-                                       (mb.offset + m) * fs.local_size)
-        return c[np.concatenate((eta, fs.np + eta, s_rows))]
+        return c[self.fs.constant_rows(np.arange(mb.offset, mb.offset + mb.scenario.m))]

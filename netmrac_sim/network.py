@@ -12,9 +12,11 @@ without one nothing of the impairment code runs.
 from __future__ import annotations
 
 import numpy as np
+import scipy.sparse as sp
 
 from netmrac_agent.core import controller_params, follower_params
-from netmrac_agent.coupling import consensus_error, neighbour_reference, out_neighbour_term
+from netmrac_agent.coupling import (consensus_error, neighbour_reference, out_neighbour_term,
+                                    round_constant_map)
 from netmrac_agent.dynamics import FollowerSet
 from netmrac_agent.impairments import NetworkLinks
 from netmrac_graph.errors import RunError
@@ -23,6 +25,7 @@ from netmrac_leader.model import LeaderModel
 from .trajectory import Trajectory
 
 DIVERGENCE_BOUND = 1e8   # |state| beyond this (or NaN/inf) ends the run as diverged
+CONSTANT_BLOCK = 4096   # rounds whose input-only constants are made in one product
 CHECK_EVERY = 50         # rounds between divergence checks (a diverged state stays non-finite)
 
 
@@ -60,7 +63,7 @@ def simulate(scenario) -> Trajectory:
     zeros = np.zeros(fs.count)
     with np.errstate(all="ignore"):      # a diverging run is reported by _diverged
         _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros)
-    if not np.abs(Q).max() < DIVERGENCE_BOUND:
+    if not (Q.max() < DIVERGENCE_BOUND and Q.min() > -DIVERGENCE_BOUND):   # NaN fails too
         _diverged(scenario, fs, Q)
     return trajectory_from_states(scenario, fs, Q, r, y_l)
 
@@ -78,8 +81,16 @@ def trajectory_from_states(scenario, fs: FollowerSet, Q: np.ndarray, r: np.ndarr
 def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) -> None:
     """Fill Q with the state at every round; on divergence the rows after it are NaN."""
     tm = scenario.timing
-    K, dt, substeps = tm.rounds, tm.dt, tm.substeps
+    K, substeps = tm.rounds, tm.substeps
+    st = fs.stepper(tm.dt)
+    st.load(q)
+    q, step = st.q, st.step
     links = NetworkLinks.for_scenario(scenario) if scenario.impairments != "none" else None
+    if links is None or links.empty:
+        constants = _perfect_link_constants(fs, st, W, a_l, laplacian, r, y_l)
+    else:
+        constants = _impaired_link_constants(fs, st, links, W, W_into, a_l, r, y_l, laplacian,
+                                             zeros)
     for k in range(K + 1):
         Q[k] = q
         if k % CHECK_EVERY == 0 and not np.abs(q).max() < DIVERGENCE_BOUND:
@@ -87,14 +98,53 @@ def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) ->
             return
         if k == K:
             return
+        constants(k)
+        for _ in range(substeps):
+            step()
+
+
+def _perfect_link_constants(fs, st, W, a_l, laplacian, r, y_l):
+    """Round k's constants as one product with the state (:class:`RoundConstantMap`), written
+    scaled into the stepper; the parts that depend on r and y_l only are made in blocks."""
+    cmap = round_constant_map(fs, W, a_l, laplacian)
+    scale = st.row_scale[:, None]
+    M = sp.csr_array(cmap.M[:, :fs.ns].multiply(scale))   # y depends on x only
+    out, s = st.constants, st.q[:fs.ns]
+    if fs.sparse:
+        def state_part():
+            out[...] = M @ s
+    else:
+        M_dot = M.toarray().dot
+
+        def state_part():
+            M_dot(s, out)
+    cb, kr, kl = (scale[:, 0] * v for v in (cmap.cb, cmap.kr, cmap.kl))
+    block: dict = {}
+
+    def constants(k):
+        first = k - k % CONSTANT_BLOCK
+        if block.get("first") != first:        # element-wise: a BLAS product here would wake
+            block["first"] = first             # its threads, which then compete with the loop
+            rows = slice(first, first + CONSTANT_BLOCK)
+            outer = np.multiply.outer
+            block["rows"] = cb + outer(r[rows], kr) + outer(y_l[rows], kl)
+        state_part()
+        np.add(out, block["rows"][k - first], out)
+    return constants
+
+
+def _impaired_link_constants(fs, st, links, W, W_into, a_l, r, y_l, laplacian, zeros):
+    """Round k's constants from what the agents hear through their lossy, delayed links."""
+    q = st.q
+
+    def constants(k):
         y = fs.outputs(q)
-        ref = neighbour_reference(W, y, a_l, y_l[k])
-        if links is not None:               # what the agents hear through their links
-            ref = ref + links.reference_deviation(k, y, y_l[k])
-        out = out_neighbour_term(W_into, y - ref) if laplacian else zeros
-        if links is not None and laplacian:
-            out = out + links.error_deviation(k, y - ref)
-        q = fs.advance(q, fs.round_constants(r[k], ref, out), dt, substeps)
+        ref = neighbour_reference(W, y, a_l, y_l[k]) + links.reference_deviation(k, y, y_l[k])
+        out = zeros
+        if laplacian:
+            out = out_neighbour_term(W_into, y - ref) + links.error_deviation(k, y - ref)
+        st.set_constants(fs.round_constants(r[k], ref, out))
+    return constants
 
 
 def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:
