@@ -14,7 +14,7 @@ from pathlib import Path
 
 from netmrac_graph.errors import ConfigError, RunError
 from netmrac_wire import agent_node, run_topics
-from netmrac_wire.node_tools import CREATED_LINE
+from netmrac_wire.node_tools import CREATED_LINE, FINISHED_LINE
 
 from .domains import reserve_domain
 from .environment import child_environment
@@ -285,7 +285,16 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
             if time.monotonic() > grace_end:
                 print(f"netmrac: the leader has ended; stopping {', '.join(running)}",
                       flush=True)
+                # a node that delivered everything and then hung in rclpy's teardown (seen
+                # rarely: spinning inside Node.destroy_node) has done its work
+                done = {n for n in running
+                        if any(ln.startswith(FINISHED_LINE) for ln in sup.output(n))}
                 codes = sup.stop()
-                bad = [(n, codes.get(n)) for n in running if codes.get(n) not in (0, 130, -2)]
+                for n in sorted(done):
+                    if codes.get(n) not in (0, 130, -2):
+                        print(f"netmrac: {n} had finished but hung in rclpy teardown; "
+                              "stopped it", flush=True)
+                bad = [(n, codes.get(n)) for n in running
+                       if n not in done and codes.get(n) not in (0, 130, -2)]
                 return (0, []) if not bad else (1, bad)
         time.sleep(0.1)

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import sys
 import threading
 import time
@@ -15,9 +16,15 @@ ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
 CREATED_LINE = "netmrac: created"
 """Printed by :func:`run_nodes` once every node of the process exists (the launcher's sign
 that the process got past DDS participant creation, where a start-up deadlock would hang)."""
+FINISHED_LINE = "netmrac: finished"
+"""Printed by :func:`run_nodes` once every sample of the process is delivered (acknowledged);
+only rclpy's teardown remains, so a node stuck after it has done its work."""
 HANG_VARIABLE = "NETMRAC_TEST_HANG_AT_START"
 """Test hook: ``agent_2`` (or ``agent_2:1``, only on the first start attempt; several comma
 separated) makes that node's process sleep forever before creating its node."""
+HANG_AT_EXIT_VARIABLE = "NETMRAC_TEST_HANG_AT_EXIT"
+"""Test hook: ``agent_2`` makes that process, once finished, block SIGINT and SIGTERM and sleep
+forever instead of tearing down (what a teardown spinning in C with the GIL held looks like)."""
 
 
 def parameters_of(node) -> dict:
@@ -107,14 +114,16 @@ def spin_until(executor, done: Callable[[], bool], timeout_sec: float = 0.1) -> 
         executor.spin_once(timeout_sec=timeout_sec)
 
 
-def hang_if_requested(names) -> None:
-    """The :data:`HANG_VARIABLE` test hook: emulate a node stuck at start-up (see there)."""
+def hang_if_requested(names, variable: str = HANG_VARIABLE) -> None:
+    """The :data:`HANG_VARIABLE` / :data:`HANG_AT_EXIT_VARIABLE` test hooks (see there)."""
     import os
 
     attempt = int(os.environ.get("NETMRAC_ATTEMPT", "1") or 1)
-    for item in filter(None, os.environ.get(HANG_VARIABLE, "").split(",")):
+    for item in filter(None, os.environ.get(variable, "").split(",")):
         who, _, upto = item.strip().partition(":")
         if who in names and (not upto or attempt <= int(upto)):
+            if variable == HANG_AT_EXIT_VARIABLE:
+                signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
             while True:
                 time.sleep(3600)
 
@@ -158,6 +167,8 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
             spin_waitset(nodes, finished, rclpy.get_default_context())
         for node in nodes:
             node.flush()
+        print(f"{FINISHED_LINE} {', '.join(n.get_name() for n in nodes)}", flush=True)
+        hang_if_requested(names, HANG_AT_EXIT_VARIABLE)     # test hook; no-op otherwise
     except NetmracError as exc:
         for node in nodes:           # deliver what was published before the failure
             try:

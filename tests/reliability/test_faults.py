@@ -165,3 +165,16 @@ def test_node_hanging_at_start_fails_after_one_retry(tmp_path, capfd):
     assert "agent_2 did not start within 5 s (tried 2 times)" in line, err
     assert "agent_1" not in line and "agent_3" not in line and "recorder" not in line, line
     assert wall < 40, wall
+
+
+def test_node_hanging_in_teardown_after_finishing_does_not_fail_the_run(tmp_path, capfd):
+    # seen rarely: an agent delivered everything, then spun inside rclpy's Node.destroy_node
+    # (holding the GIL, so its own exit guard never ran); the run is complete all the same
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.1))
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs",
+                                            extra_env={"NETMRAC_TEST_HANG_AT_EXIT":
+                                                       "agent_2"}))
+    out = capfd.readouterr().out
+    assert result.code == 0, out
+    assert "netmrac: agent_2 had finished but hung in rclpy teardown; stopped it" in out
+    np.testing.assert_allclose(_load(result.bag).trajectory.y, simulate(scenario).y, rtol=1e-9)
