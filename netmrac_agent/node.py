@@ -83,6 +83,9 @@ class AgentNode(Node):
         for k in self.core.out_neighbours:
             self.subs.append(self._subscribe(agent_e(k), ("e", k), qos))
         self.inbox: dict[int, dict] = {}
+        # what a round needs before it can be taken: r, y_l (first layer), the neighbours' y
+        self.needed_keys = frozenset(["r"] + (["yl"] if self.core.hears_leader else [])
+                                     + list(self.core.in_neighbours))
         # the impairment layer (netmrac_agent.impairments): what the agent hears of its inputs,
         # the same seeded links the in-process simulation applies
         self.links = None if cfg.impairments == "none" else agent_links(
@@ -149,8 +152,7 @@ class AgentNode(Node):
         self._advance_sync()
 
     def _needed(self, box) -> bool:
-        return "r" in box and (not self.core.hears_leader or "yl" in box) and all(
-            j in box for j in self.core.in_neighbours)
+        return self.needed_keys <= box.keys()
 
     def _advance_sync(self):
         while not self.finished:

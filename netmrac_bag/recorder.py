@@ -36,6 +36,11 @@ START_TIMEOUT = 90.0
 
 
 class RecorderNode(Node):
+    # the recorder is not on the rounds' critical path (the leader runs up to a window of rounds
+    # ahead of its progress), so it takes its messages in batches: one wake-up per round or so
+    # instead of one per message
+    WAKE_PERIOD_S = 0.002
+
     def __init__(self):
         super().__init__("recorder", automatically_declare_parameters_from_overrides=True)
         p = parameters_of(self)

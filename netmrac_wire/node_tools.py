@@ -164,7 +164,9 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
             spin_until(executor, finished)
         else:
             from .waitloop import spin_until as spin_waitset
-            spin_waitset(nodes, finished, rclpy.get_default_context())
+            # a node off the critical path may ask to be woken at most every WAKE_PERIOD_S
+            period = min(getattr(n, "WAKE_PERIOD_S", 0.0) for n in nodes)
+            spin_waitset(nodes, finished, rclpy.get_default_context(), min_period_s=period)
         for node in nodes:
             node.flush()
         print(f"{FINISHED_LINE} {', '.join(n.get_name() for n in nodes)}", flush=True)
