@@ -40,6 +40,12 @@ PROFILE_NAME = "netmrac_participant"
 
 WRITER_PROFILE_NAME = "netmrac_writer"
 
+RECEIVE_BUFFER_BYTES = 4 * 1024 * 1024
+"""UDP receive buffer of every participant (the kernel caps it at net.core.rmem_max).
+
+With Linux's default 208 KiB, the recorder's socket overflowed on a busy 2-core machine (about
+one datagram per round dropped at m = 13, each one resent only after a heartbeat)."""
+
 HEARTBEAT_PERIOD_MS = 50
 """Heartbeat period of reliable writers in the profile (localhost and subnet discovery).
 
@@ -99,6 +105,7 @@ def profile_xml(
         "        <transport_id>netmrac_udpv4</transport_id>\n"
         "        <type>UDPv4</type>\n"
         f"        <maxInitialPeersRange>{max_participants}</maxInitialPeersRange>\n"
+        f"        <receiveBufferSize>{RECEIVE_BUFFER_BYTES}</receiveBufferSize>\n"
         f"{whitelist}"
         "      </transport_descriptor>\n"
     ]
