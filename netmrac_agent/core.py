@@ -58,12 +58,13 @@ class AgentCore:
         self.id = config.agent_id
         self.m = config.m
         self.set = FollowerSet([config.follower], config.ctrl)
-        self.weights = self._vector(config.in_weights)       # w_ij over all j (Eq. 3)
-        self.weights_into = self._vector(config.out_weights)  # w_ki over all k (L_m^T e)
         self.leader_weight = config.leader_weight
         self.in_neighbours = sorted(config.in_weights)
         self.laplacian = config.ctrl.error_form == "laplacian"
         self.out_neighbours = sorted(config.out_weights) if self.laplacian else []
+        # the rows of A_m the agent knows, over its own neighbours only (Eq. 3, L_m^T e)
+        self.weights = np.array([config.in_weights[j] for j in self.in_neighbours])
+        self.weights_into = np.array([config.out_weights[k] for k in self.out_neighbours])
         self.q = self.set.q0.copy()
         self.round = 0
 
@@ -81,16 +82,14 @@ class AgentCore:
         """y_i at the current round (Eq. 1)."""
         return float(self.set.outputs(self.q)[0])
 
-    def _vector(self, values: Mapping[int, float]) -> np.ndarray:
-        y = np.zeros(self.m)
-        for j, v in values.items():
-            y[j - 1] = v
-        return y
+    @staticmethod
+    def _values(values: Mapping[int, float], ids: list[int]) -> np.ndarray:
+        return np.array([values[j] for j in ids], dtype=float)
 
     def error(self, y_neighbours: Mapping[int, float], y_leader: float) -> float:
         """e_i at the current round from the in-neighbours' outputs (Eq. 3)."""
-        ref = neighbour_reference(self.weights, self._vector(y_neighbours), self.leader_weight,
-                                  y_leader)
+        ref = neighbour_reference(self.weights, self._values(y_neighbours, self.in_neighbours),
+                                  self.leader_weight, y_leader)
         return self.output() - float(ref)
 
     def step(self, r: float, y_neighbours: Mapping[int, float], y_leader: float,
@@ -101,9 +100,12 @@ class AgentCore:
         k to e_k(t_k) (needed only with the Laplacian error form, Eq. 22). With
         ``advance=False`` only the sample is computed (the last round of a run).
         """
-        ref = float(neighbour_reference(self.weights, self._vector(y_neighbours),
-                                        self.leader_weight, y_leader))
-        out = float(out_neighbour_term(self.weights_into, self._vector(e_out or {})))
+        ref = float(neighbour_reference(
+            self.weights, self._values(y_neighbours, self.in_neighbours), self.leader_weight,
+            y_leader))
+        out = float(out_neighbour_term(
+            self.weights_into, self._values(e_out or {}, self.out_neighbours))) \
+            if self.out_neighbours else 0.0
         c = self.set.round_constants(r, np.array([ref]), np.array([out]))
         y_vec, u_vec, theta, xi = self.set.sample(self.q, c)
         y = float(y_vec[0])

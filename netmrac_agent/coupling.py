@@ -1,7 +1,8 @@
 """What a follower computes from what it hears: Eq. 3's weighted sum and L_m^T e's two-hop term.
 
-``weights`` rows are w_ij over all agents j (zeros for non-neighbours), so the same functions
-serve one node (a single row) and the whole network (the adjacency matrix A_m).
+``weights`` pair with the values they weigh: a node passes its own neighbours' weights and
+values, the whole network the adjacency matrix A_m and all outputs; the same functions serve
+both.
 """
 from __future__ import annotations
 

@@ -147,6 +147,8 @@ class FollowerSet:
         self.K_dense, self.BS_dense, self.c0, self.Kh, self.Cy, self.cy = K, BS, c0, Kh, Cy, cy
         self.K = sp.csr_array(K) if self.sparse else K
         self.norm_sums = ctrl.mu * Un          # N - 1 = (mu U)(eta * eta), one row per N
+        entry_sums = np.kron(np.eye(count), np.ones((1, self.p)))    # sum over each agent
+        self._entry_sums = sp.csr_array(entry_sums) if ns > SPARSE_ABOVE else entry_sums
         self.rows = rows
         self.q0 = q0
         self._rates = TUNER_RATES[ctrl.tuner]
@@ -198,9 +200,9 @@ class FollowerSet:
     def sample(self, q: np.ndarray, c: np.ndarray):
         """(y, u, theta, xi) of one state ``q`` with round constants ``c`` (cheap, per round)."""
         npar, ns, count, p = self.np, self.ns, self.count, self.p
-        eta = self.K[:npar] @ q[:ns] + c[:npar]
+        eta = self.K[:npar].dot(q[:ns]) + c[:npar]
         theta = q[ns:ns + npar]
-        u = (theta * eta).reshape(count, p).sum(axis=1)
+        u = self._entry_sums.dot(theta * eta)            # u_i = theta_i^T eta_i (Eq. 16a)
         xi = q[ns + npar:].reshape(count, p) if self.has_xi else None
         return self.Cy.dot(q) + self.cy, u, theta.reshape(count, p), xi
 
