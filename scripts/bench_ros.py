@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Benchmark the distributed runtime (real processes, real DDS) beside the in-process simulation.
 
-Prints, for sync mode, rounds/s for m = 5 and m = 13 (a process per agent) and m = 100
-(grouped), each beside the in-process time of the same scenario; with ``--long`` also the
-wall time of an m = 13, T = 50 s, Delta = 1 ms run; and for realtime mode at Delta = 2 ms
+Prints, for sync mode, rounds/s for m = 5 and m = 13 (a process per agent), m = 13 with the
+agents in two and in one process, and m = 100 (grouped), each beside the in-process time of
+the same scenario; with ``--long`` also the wall time of an m = 13, T = 50 s, Delta = 1 ms
+run; and for realtime mode at Delta = 2 ms
 (500 Hz), m = 13, the share of missed deadlines and the median/p99 age of neighbour data.
 Rounds/s are measured from the bag (recorder receive times of the first and last round), so
 start-up and discovery are excluded; the wall time includes them.
@@ -82,6 +83,7 @@ def main() -> int:
         cases = [("sync m=5, 7 processes", scenario(5, T, 0.001), 0),
                  ("sync m=13, 15 processes", scenario(13, T, 0.001), 0),
                  ("sync m=13, --group 7", scenario(13, T, 0.001), 7),
+                 ("sync m=13, --group 13", scenario(13, T, 0.001), 13),
                  ("sync m=100, --group 10", scenario(100, T / 4, 0.001), 10)]
         if args.long:
             cases.append(("sync m=13, T=50 s, 1 ms", scenario(13, 50.0, 0.001), 0))

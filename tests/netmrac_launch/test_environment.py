@@ -138,3 +138,11 @@ def test_write_profile_replaces_atomically(tmp_path: Path) -> None:
         profile_xml(max_participants=500)
     with pytest.raises(ValueError):
         profile_xml(transport="tcp")  # type: ignore[arg-type]
+
+
+def test_profile_asks_for_large_receive_buffers_and_a_short_heartbeat() -> None:
+    # 208 KiB (Linux's default) overflowed the recorder's socket at m = 13 (docs)
+    for transport in ("udp", "default"):
+        text = profile_xml(transport=transport)
+        assert f"<receiveBufferSize>{4 * 1024 * 1024}</receiveBufferSize>" in text
+        assert f"<nanosec>{50 * 1_000_000}</nanosec>" in text
