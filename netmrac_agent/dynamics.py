@@ -136,19 +136,17 @@ class FollowerSet:
             q0[ns + e0:ns + e0 + self.p] = f.theta0
             if self.has_xi:
                 q0[ns + npar + e0:ns + npar + e0 + self.p] = f.theta0   # xi(0) = theta(0)
+        # sums of the regressor entries of each agent: u_i = theta_i^T eta_i, and N
+        entry_sums = np.kron(np.eye(count), np.ones((1, self.p)))
         # N = 1 + mu * (sum of eta^2 over the agent, or over the whole network)
-        if ctrl.norm_scope == "agent":
-            Un = np.kron(np.eye(count), np.ones((1, self.p)))
-        else:
-            Un = np.ones((1, npar))
+        Un = entry_sums if ctrl.norm_scope == "agent" else np.ones((1, npar))
         # only s = [x, z, w] enters the linear part: the gain columns of K are zero
         K = np.ascontiguousarray(K[:, :ns])
         self.sparse = ns > SPARSE_ABOVE
         self.K_dense, self.BS_dense, self.c0, self.Kh, self.Cy, self.cy = K, BS, c0, Kh, Cy, cy
         self.K = sp.csr_array(K) if self.sparse else K
         self.norm_sums = ctrl.mu * Un          # N - 1 = (mu U)(eta * eta), one row per N
-        entry_sums = np.kron(np.eye(count), np.ones((1, self.p)))    # sum over each agent
-        self._entry_sums = sp.csr_array(entry_sums) if ns > SPARSE_ABOVE else entry_sums
+        self._entry_sums = sp.csr_array(entry_sums) if self.sparse else entry_sums
         self.rows = rows
         self.q0 = q0
         self._rates = TUNER_RATES[ctrl.tuner]

@@ -25,7 +25,7 @@ from netmrac_leader.model import LeaderModel
 from .trajectory import Trajectory
 
 DIVERGENCE_BOUND = 1e8   # |state| beyond this (or NaN/inf) ends the run as diverged
-CONSTANT_BLOCK = 4096   # rounds whose input-only constants are made in one product
+CONSTANT_BLOCK = 4096   # rounds whose input-only constants are made at once
 CHECK_EVERY = 50         # rounds between divergence checks (a diverged state stays non-finite)
 
 
