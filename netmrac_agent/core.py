@@ -56,7 +56,6 @@ class AgentCore:
     def __init__(self, config):
         self.config = config
         self.id = config.agent_id
-        self.m = config.m
         self.set = FollowerSet([config.follower], config.ctrl)
         self.leader_weight = config.leader_weight
         self.in_neighbours = sorted(config.in_weights)

@@ -143,7 +143,7 @@ class FollowerSet:
         # only s = [x, z, w] enters the linear part: the gain columns of K are zero
         K = np.ascontiguousarray(K[:, :ns])
         self.sparse = ns > SPARSE_ABOVE
-        self.K_dense, self.BS_dense, self.c0, self.Kh, self.Cy, self.cy = K, BS, c0, Kh, Cy, cy
+        self.K_dense, self.BS, self.c0, self.Kh, self.Cy, self.cy = K, BS, c0, Kh, Cy, cy
         self.K = sp.csr_array(K) if self.sparse else K
         self.norm_sums = ctrl.mu * Un          # N - 1 = (mu U)(eta * eta), one row per N
         self._entry_sums = sp.csr_array(entry_sums) if self.sparse else entry_sums
@@ -237,7 +237,7 @@ class _ScaledRate:
         self.row_scale = np.full(rows, float(scale))
         self.row_scale[:npar] = 1.0
         K = fs.K_dense * self.row_scale[:, None]
-        BS = scale * fs.BS_dense
+        BS = scale * fs.BS
         # [1 | mu U]: N = 1 + mu eta^T eta from [1, eta * eta] in one product
         norm_sums = np.hstack((np.ones((fs.norm_sums.shape[0], 1)), fs.norm_sums))
         if fs.sparse:
