@@ -208,6 +208,12 @@ class FollowerSet:
         s = (agents[:, None] * self.local_size + np.arange(self.local_size)).ravel()
         return np.concatenate((eta, self.gain_size + agents, self.gain_size + self.count + s))
 
+    def agent_of_column(self, col: int) -> int:
+        """The set's agent (0-based) that state column ``col`` of ``q`` belongs to."""
+        if col < self.ns:
+            return col // self.local_size
+        return ((col - self.ns) % self.gain_size) // self.p
+
     # -- dynamics --------------------------------------------------------------------------
     def derivative(self, q: np.ndarray, c: np.ndarray) -> np.ndarray:
         """dq/dt for held-input constants ``c`` (see the module docstring)."""

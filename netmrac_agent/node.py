@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import sys
 import time
+from typing import Sequence
 
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -41,6 +42,7 @@ from netmrac.wire.timeline import delta_ns, round_of_stamp, stamp_of_round
 from netmrac.wire.waitloop import PASSIVE
 
 from netmrac.agent.core import AgentCore, sample_names
+from netmrac.agent.group_driver import GroupDriver, diverged, grouped_stepping
 from netmrac.agent.impairments import agent_links
 from netmrac.agent.params import agent_config
 from netmrac.graph.graph import LEADER
@@ -85,6 +87,10 @@ PARAMETERS = {
     "sync.timeout": ParamDoc("s a sync agent waits for an input before failing the run, > 0",
                              0.0),
     "impairments": ParamDoc("none, or the scenario's impairments section as JSON text"),
+    "sync.y_readers": ParamDoc("subscriptions /agent_<i>/y must have before time starts, when "
+                               "agents share processes (default: one per listener)", 0),
+    "sync.e_readers": ParamDoc("subscriptions /agent_<i>/e must have before time starts, when "
+                               "agents share processes (default: one per in-neighbour)", 0),
 }
 """The descriptors ``ros2 param describe agent_<i> NAME`` shows (ranges: the validators')."""
 
@@ -92,12 +98,16 @@ PARAMETERS = {
 class AgentNode(Node):
     """One follower: subscribes to r, y_l (first layer) and its in-neighbours' y only."""
 
-    def __init__(self, agent_id: int):
+    def __init__(self, agent_id: int, hosted: Sequence[int] = ()):
         super().__init__(agent_node(agent_id), automatically_declare_parameters_from_overrides=True)
         params = parameters_of(self, sim_time_refused=SIM_TIME_REFUSED["agent"])
         cfg = agent_config(params, f"ros-params of {self.get_name()}", node_id=agent_id)
         describe_parameters(self, PARAMETERS)
         self.cfg, self.core = cfg, AgentCore(cfg)
+        # co-hosted agents (netmrac.agent.group_driver): a sync process of several agents
+        # steps them as one set, so what they send each other never crosses the network
+        self.co_hosted = frozenset(hosted) if grouped_stepping(cfg.mode, cfg.impairments, len(hosted)) else frozenset()
+        self.driver = None                 # the GroupDriver that takes this agent's rounds
         # the inputs, once (a round looks them up): r, y_l (first layer) and every
         # in-neighbour's y in the state sample's order; e_k of every agent k that listens to
         # this one (Laplacian error form); the y values a round takes through its links
@@ -127,16 +137,19 @@ class AgentNode(Node):
         self.batch: list[list[float]] = []     # state samples not yet sent to the recorder
         # publishers and how many subscribers each must have before time starts: the
         # coupling goes to the agents that listen, the batches to the recorder
-        listeners = [k for k, w in cfg.out_weights.items() if w > 0]
+        listeners = [k for k, w in cfg.out_weights.items() if w > 0 and k not in self.co_hosted]
+        y_readers = len(listeners) if cfg.y_readers is None else cfg.y_readers
         self.pub_y = self.create_publisher(JointState, agent_y(agent_id), self.coupling_qos)
         self.pub_state = self.create_publisher(JointState, agent_state(agent_id), qos)
         self.pub_batch = self.create_publisher(JointState, agent_batch(agent_id), qos)
         self.live_state = False            # a live tool subscribes to /agent_<i>/state
-        self.expected = [(self.pub_y, len(listeners)), (self.pub_batch, 1)]
+        self.expected = [(self.pub_y, y_readers), (self.pub_batch, 1)]
         self.pub_e = None
         if self.core.laplacian:
             self.pub_e = self.create_publisher(JointState, agent_e(agent_id), self.coupling_qos)
-            self.expected.append((self.pub_e, len(cfg.in_weights)))
+            e_readers = len(set(cfg.in_weights) - self.co_hosted) if cfg.e_readers is None \
+                else cfg.e_readers
+            self.expected.append((self.pub_e, e_readers))
         self.pub_ready = self.create_publisher(String, READY, latched_qos())
         if self.realtime:
             self.create_subscription(Float64, START, self._on_start, latched_qos(1))
@@ -144,11 +157,14 @@ class AgentNode(Node):
         self.input_guards: dict[Input, InputGuard] = {}   # who may publish each input, how
         heard = self.outputs_heard + self.errors_heard
         heard = [key for key in heard if key.sender != LEADER]    # in the leader's blocks
-        self.subs = [self._subscribe(self._topic(key), key, self.coupling_qos) for key in heard]
+        if self.co_hosted:                  # the driver subscribes once per remote input
+            heard = []
+        self.subs = [self._subscribe(key) for key in heard]
         self.block_guards: dict[int, InputGuard] = {}
-        self.input_guards[LEADER_BLOCK_KEY] = self._block_guard(self.batch_size)
-        self.subs.append(self.create_subscription(JointState, LEADER_BLOCK,
-                                                  self._on_leader_block, qos, raw=True))
+        if not self.co_hosted or agent_id == min(self.co_hosted):  # one per process
+            self.input_guards[LEADER_BLOCK_KEY] = self._block_guard(self.batch_size)
+            self.subs.append(self.create_subscription(JointState, LEADER_BLOCK,
+                                                      self._on_leader_block, qos, raw=True))
         self.inbox: dict[int, dict[Input, float]] = {}
         # what a round needs before it can be taken: r, y_l (first layer), the neighbours' y
         self.needed_keys = frozenset(self.outputs_heard)
@@ -183,13 +199,14 @@ class AgentNode(Node):
     def _sources(self):
         return [key.source_name for key in self.outputs_heard]
 
-    def _subscribe(self, topic, key, qos):
-        sender = "leader" if key.sender == LEADER else agent_node(key.sender)
+    def _subscribe(self, key):
+        """Subscribe to an agent's y or e (``key``), with the guard of its sender."""
+        topic, sender = self._topic(key), agent_node(key.sender)
         template = SampleCodec(sender, [key.channel]).encode(0, [0.0])
         self.input_guards[key] = InputGuard(self.get_name(), topic, sender, template, 1)
         return self.create_subscription(JointState, topic,
-                                        lambda data, key=key: self._on_input(key, data), qos,
-                                        raw=True)
+                                        lambda data, key=key: self._on_input(key, data),
+                                        self.coupling_qos, raw=True)
 
     # -- start-up -------------------------------------------------------------------------
     def _check_matched(self):
@@ -235,6 +252,9 @@ class AgentNode(Node):
         if self.realtime:      # held until the tick of their round
             self.ahead.update(enumerate(rows, start=k0))
             return
+        if self.driver is not None:
+            self.driver.put_block(k0, rows)
+            return
         self._send_y0()
         for k, (r, y_l) in enumerate(rows, start=k0):
             if k < self.core.round:
@@ -268,7 +288,7 @@ class AgentNode(Node):
         gets every round taken so far, so the bag shows who stopped where."""
         if self.batch and not self.finished and \
                 time.monotonic() - self.last_progress > IDLE_FLUSH_S:
-            self._send_batch(self.core.round - 1)
+            self._send_batch(self.next_round - 1)
 
     def _send_batch(self, k: int) -> None:
         """Send the queued samples, the last of which is round ``k``."""
@@ -284,6 +304,9 @@ class AgentNode(Node):
         k = round_of_stamp(stamp_ns(data), self.delta_ns)
         if self.realtime:
             self.latest[key] = (k, value)
+            return
+        if self.driver is not None:
+            self.driver.put(k, key, value)
             return
         if k < self.core.round:
             return            # a duplicate of a round already taken (cannot happen with DDS)
@@ -337,9 +360,12 @@ class AgentNode(Node):
 
     def _check_finite(self, k):
         if not self.core.finite():
-            raise NodeFailure(f"{self.get_name()}: diverged (non-finite or > 1e8 state) at "
-                              f"t = {k * self.cfg.delta:.4g} s (round {k}); lower tuner.gamma "
-                              "or timing.dt")
+            raise diverged(self.get_name(), k, self.cfg.delta)
+
+    @property
+    def next_round(self) -> int:
+        """The round this agent takes next (its group's, when a GroupDriver steps it)."""
+        return self.core.round if self.driver is None else self.driver.core.round
 
     # -- realtime -------------------------------------------------------------------------
     def _on_start(self, msg):
@@ -413,6 +439,10 @@ class AgentNode(Node):
     def _watch(self):
         if not self.finished:
             self._check_publishers()
+        if self.driver is not None:        # the group's rounds: the driver watches them
+            if self.driver.members[0] is self:
+                self.driver.watch()
+            return
         if not self.started or self.finished or self.realtime:
             return
         # before time starts (other hosts may still be starting) the start-up limit applies
@@ -428,7 +458,7 @@ class AgentNode(Node):
 
     def flush(self):
         """Send what the recorder has not got yet (also after a failure), wait for the acks."""
-        self._send_batch(self.core.round if self.finished else self.core.round - 1)
+        self._send_batch(self.next_round if self.finished else self.next_round - 1)
         wait_acked([self.pub_y, self.pub_batch, self.pub_state]
                    + ([self.pub_e] if self.pub_e else []))
 
@@ -459,8 +489,15 @@ def main(argv=None) -> None:
     parser.add_argument("--agents", required=True, help="agent ids hosted by this process")
     args = parser.parse_args(remove_ros_args(argv)[1:])
     ids = parse_ids(args.agents)
-    run_nodes(lambda: [AgentNode(i) for i in ids], args=argv,
-              names=[agent_node(i) for i in ids])
+    run_nodes(lambda: hosted_nodes(ids), args=argv, names=[agent_node(i) for i in ids])
+
+
+def hosted_nodes(ids: list[int]) -> list[AgentNode]:
+    """The agent nodes of one process; a sync group is stepped by one GroupDriver."""
+    nodes = [AgentNode(i, hosted=ids) for i in ids]
+    if nodes[0].co_hosted:
+        GroupDriver(nodes, START_TIMEOUT)
+    return nodes
 
 
 if __name__ == "__main__":

@@ -70,6 +70,9 @@ class AgentConfig(TimedConfig):
     timeout : float
         s a sync node waits for a neighbour before failing the run.
     impairments : Impairments or "none"
+    y_readers, e_readers : int or None
+        Subscriptions /agent_<i>/y (/e) must have before time starts, when agents of one
+        process are stepped together (netmrac.agent.group_driver); None: one per listener.
     """
 
     agent_id: int
@@ -84,11 +87,18 @@ class AgentConfig(TimedConfig):
     window: int
     timeout: float
     impairments: Impairments | str = "none"
+    y_readers: int | None = None
+    e_readers: int | None = None
 
 
 def agent_parameters(scenario, agent_id: int, *, mode: str = "sync",
-                     window: int = DEFAULT_WINDOW, timeout: float = DEFAULT_TIMEOUT) -> dict:
-    """The flat ``ros__parameters`` mapping of ``agent_<agent_id>`` for ``scenario``."""
+                     window: int = DEFAULT_WINDOW, timeout: float = DEFAULT_TIMEOUT,
+                     readers: tuple[int, int] | None = None) -> dict:
+    """The flat ``ros__parameters`` mapping of ``agent_<agent_id>`` for ``scenario``.
+
+    ``readers``: (y, e) subscriptions the agent's topics get when agents are grouped into
+    processes (:func:`netmrac.agent.group_driver.topic_readers`); None: one per listener.
+    """
     g, spec, t, tm = scenario.graph, scenario.agent(agent_id), scenario.tuner, scenario.timing
     ins = g.in_neighbours(agent_id)
     outs = g.out_weights(agent_id)
@@ -109,7 +119,8 @@ def agent_parameters(scenario, agent_id: int, *, mode: str = "sync",
         "sync.window": window, "sync.timeout": timeout,
         "impairments": "none" if scenario.impairments == "none"
         else json.dumps(scenario.impairments.to_dict()),
-    }
+    } | ({} if readers is None else {"sync.y_readers": readers[0],
+                                      "sync.e_readers": readers[1]})
 
 
 def without_empty_lists(params: dict) -> dict:
@@ -122,7 +133,8 @@ KNOWN_KEYS = frozenset((
     "out_weights", "plant.num", "plant.den", "plant.x0", "disturbance.input",
     "disturbance.output", "filter.poles", "filter.input", "tuner.kind", "tuner.gamma",
     "tuner.beta", "tuner.mu", "adaptation.error", "adaptation.bias", "initial.theta",
-    "timing.dt", "timing.delta", "timing.rounds", "sync.window", "sync.timeout", "impairments"))
+    "timing.dt", "timing.delta", "timing.rounds", "sync.window", "sync.timeout", "impairments",
+    "sync.y_readers", "sync.e_readers"))
 
 
 def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
@@ -172,7 +184,20 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
                        window=check_window(integer("sync.window", 1), source, "sync.window"),
                        timeout=check_timeout(get("sync.timeout"), source, "sync.timeout"),
                        impairments=_impairments(params.get("impairments", "none"), source,
-                                                ctrl.error_form, timing))
+                                                ctrl.error_form, timing),
+                       y_readers=_readers(integer, params, "sync.y_readers", m, source),
+                       e_readers=_readers(integer, params, "sync.e_readers", m, source))
+
+
+def _readers(integer, params, key: str, m: int, source: str) -> int | None:
+    """An optional count of subscriptions, 0..m - 1 (absent: None, one per listener)."""
+    if key not in params:
+        return None
+    value = integer(key, 0)
+    if value >= m:
+        raise ConfigError(source, key, f"is {value}", f"0..{m - 1} (at most one per other "
+                          "agent), or leave it out")
+    return value
 
 
 def _impairments(raw: Any, source: str, error_form: str, timing: Timing):

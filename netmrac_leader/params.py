@@ -65,7 +65,9 @@ class LeaderConfig(TimedConfig):
 
 def leader_parameters(scenario, ready_nodes: list[str], *, mode: str = "sync",
                       window: int = DEFAULT_WINDOW, timeout: float = DEFAULT_TIMEOUT,
-                      recorder: bool = True) -> dict:
+                      recorder: bool = True, agent_readers: int | None = None) -> dict:
+    """The leader's ros__parameters; ``agent_readers``: the agent subscriptions to its blocks
+    (default m: one per agent; a stepped group of agents subscribes once)."""
     ref, tm, g = scenario.reference, scenario.timing, scenario.graph
     first_layer = sum(1 for i in g.agent_ids if g.leader_weight(i) > 0)
     return {
@@ -78,7 +80,7 @@ def leader_parameters(scenario, ready_nodes: list[str], *, mode: str = "sync",
         "reference.frequencies_hz": [c.frequency_hz for c in ref.components] or [0.0],
         "reference.phases": [c.phase for c in ref.components] or [0.0],
         "timing.dt": tm.dt, "timing.delta": tm.delta, "timing.rounds": tm.rounds,
-        "r_subscribers": g.m + int(recorder), "y_subscribers": first_layer + int(recorder),
+        "r_subscribers": (g.m if agent_readers is None else agent_readers) + int(recorder), "y_subscribers": first_layer + int(recorder),
         "sync.window": window, "sync.timeout": timeout,
     }
 

@@ -128,7 +128,7 @@ def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
                                    timeout=timeout,
                                    group=group, processes=processes)
     write_params_files(scenario, params, mode=mode, window=window, timeout=timeout,
-                       recorder=recorder)
+                       recorder=recorder, groups=agent_groups(scenario.m, group))
     (params / "scenario.yaml").write_text(scenario.text)
     (params / "graph.yaml").write_text(scenario.graph_text)
     write_profile(params / PROFILE_FILENAME, localhost=network == "host")

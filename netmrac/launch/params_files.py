@@ -3,11 +3,13 @@ from __future__ import annotations
 
 import json
 import os
+from functools import partial
 from pathlib import Path
 
 import yaml
 
 from netmrac.agent.params import agent_parameters, without_empty_lists
+from netmrac.agent.group_driver import leader_block_readers, topic_readers
 from netmrac.leader.params import leader_parameters
 from netmrac.model.metadata import run_info
 from netmrac.wire import agent_node, run_topics
@@ -30,20 +32,41 @@ def _dump(sections: dict[str, dict]) -> str:
 
 
 def write_params_files(scenario, params_dir: Path, *, mode: str, window: int, timeout: float,
-                       recorder: dict) -> dict[str, Path]:
-    """Write agents.yaml (one section per agent), leader.yaml and recorder.yaml."""
+                       recorder: dict, groups: list[list[int]] | None = None) -> dict[str, Path]:
+    """Write agents.yaml (one section per agent), leader.yaml and recorder.yaml.
+
+    ``groups``: the agent ids of each agent process (default: one process per agent); a
+    stepped group subscribes once to the leader's blocks (netmrac.agent.group_driver).
+    """
+    groups = groups if groups is not None else [[i] for i in scenario.graph.agent_ids]
     params_dir.mkdir(parents=True, exist_ok=True)
     agents = {agent_node(i): without_empty_lists(
-        agent_parameters(scenario, i, mode=mode, window=window, timeout=timeout))
+        agent_parameters(scenario, i, mode=mode, window=window, timeout=timeout,
+                         readers=_readers(scenario, i, groups, mode)))
         for i in scenario.graph.agent_ids}
     ready = list(agents) + ["recorder"]
     paths = {"agents": params_dir / "agents.yaml", "leader": params_dir / "leader.yaml",
              "recorder": params_dir / "recorder.yaml"}
     paths["agents"].write_text(_dump(agents))
+    block_readers = leader_block_readers(groups, mode, scenario.impairments)
     paths["leader"].write_text(_dump({"leader": leader_parameters(
-        scenario, ready, mode=mode, window=window, timeout=timeout)}))
+        scenario, ready, mode=mode, window=window, timeout=timeout,
+        agent_readers=block_readers)}))
     paths["recorder"].write_text(_dump({"recorder": absolute_paths(recorder)}))
     return paths
+
+
+def _readers(scenario, agent_id: int, groups: list[list[int]], mode: str):
+    """(y, e) subscriptions agent ``agent_id``'s topics get from the agent processes ``groups``
+    (None with a process per agent: the node's own count)."""
+    if all(len(ids) == 1 for ids in groups):
+        return None
+    g = scenario.graph
+    count = partial(topic_readers, agent_id, groups=groups, mode=mode,
+                    impairments=scenario.impairments)
+    listeners = sorted(g.out_weights(agent_id))
+    e_readers = g.in_neighbours(agent_id) if scenario.error_form == "laplacian" else []
+    return count(listeners), count(e_readers)
 
 
 def recorder_parameters(scenario, *, bag_path: str, scenario_file: str, graph_file: str,

@@ -224,7 +224,8 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                 "sync.window": opts.window, "sync.timeout": opts.timeout,
                 "run.id": f"{os.getpid()}-{time.time_ns()}", "run.stop_file": str(stop_note)}
     params = write_params_files(scenario, run_dir / "params", mode=opts.mode,
-                                window=opts.window, timeout=opts.timeout, recorder=recorder)
+                                window=opts.window, timeout=opts.timeout, recorder=recorder,
+                                groups=groups)
     py = sys.executable
     env = child_environment(domain.domain_id, log_dir=run_dir / "logs" / "ros",
                             discovery=opts.discovery)

@@ -167,7 +167,7 @@ def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:
     bad_round = int(np.argmax(~(np.abs(Q) < DIVERGENCE_BOUND).all(axis=1)))
     bad_cols = np.flatnonzero(~(np.abs(Q[bad_round]) < DIVERGENCE_BOUND))
     col = int(bad_cols[0])
-    agent = (col // fs.local_size if col < fs.ns else ((col - fs.ns) % fs.gain_size) // fs.p) + 1
+    agent = fs.agent_of_column(col) + 1
     t = bad_round * scenario.timing.delta
     raise RunError(f"{scenario.source}: the run diverged: agent {agent} has a non-finite or "
                    f"huge state (> {DIVERGENCE_BOUND:g}) at t = {t:.4g} s "

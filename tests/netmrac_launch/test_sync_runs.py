@@ -3,6 +3,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 from runtime_helpers import write_case
 
 from netmrac.analysis.bag_trajectory import load_run
@@ -37,6 +38,34 @@ def test_sync_run_equals_in_process(tmp_path, topology, m, tuner, error):
     assert sorted(topics) == sorted(expected)
     assert {t: info.message_count for t, info in topics.items()} == {t: rounds + 1
                                                                      for t in expected}
+
+
+# topology, m, tuner, error form, agents per process (the last process may hold fewer)
+GROUPED = [("cyclic", 4, "ht1", "laplacian", 2), ("star", 5, "ht2", "local", 5),
+           ("path", 5, "gradient", "laplacian", 2)]
+
+
+@pytest.mark.parametrize("topology, m, tuner, error, group", GROUPED,
+                         ids=[f"{c[0]}{c[1]}-{c[3]}-group{c[4]}" for c in GROUPED])
+def test_grouped_sync_run_equals_in_process(tmp_path, topology, m, tuner, error, group):
+    """Agents of one process stepped as one set (netmrac.agent.group_driver), coupled across
+    processes over DDS (y and, in the Laplacian form, e), a lone agent beside them."""
+    scenario = load_scenario(write_case(tmp_path, topology, m, tuner=tuner, error=error))
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", group=group))
+    assert result.code == 0
+    run = load_run(result.bag)
+    ref = simulate(scenario)
+    for name in ("y", "e", "u", "theta", "y_leader", "r"):
+        np.testing.assert_allclose(getattr(run.trajectory, name), getattr(ref, name),
+                                   rtol=1e-9, atol=1e-12, err_msg=name)
+    topics = read_topics(result.bag)
+    expected = run_topics(scenario.m, error == "laplacian")
+    assert {t: info.message_count for t, info in topics.items()} == \
+        {t: scenario.timing.rounds + 1 for t in expected}
+    # the params tell each node how many subscriptions its topics get from grouped processes
+    params = yaml.safe_load((result.run_dir / "params" / "agents.yaml").read_text())
+    if m > group:
+        assert all("sync.y_readers" in p["ros__parameters"] for p in params.values())
 
 
 def test_bag_reads_the_same_with_rosbags_and_mcap_ros2(tmp_path):

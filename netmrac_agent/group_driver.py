@@ -1,0 +1,202 @@
+"""The rounds of a sync process that hosts several agents, taken as one set (GroupCore).
+
+``netmrac agent --agents 1-13`` runs one node per agent (names, parameters, topics and input
+guards stay per agent), but in sync mode their rounds are taken here: the group's own
+coupling stays in memory (:class:`~netmrac.agent.group.GroupCore`), and only what crosses the
+group's border goes over DDS: y_i to listeners in other processes (and to live tools), e_i to
+in-neighbours in other processes (Laplacian form), r and y_l in the leader's blocks (one
+subscription per process). Every member still sends its state batches to the recorder, so
+the bag is the same. Realtime mode and impaired links keep one core per node (the links of
+netmrac.agent.impairments are per agent and per input).
+"""
+from __future__ import annotations
+
+import time
+
+from netmrac.base.errors import ConfigError
+from netmrac.wire import agent_node
+from netmrac.wire.node_tools import NodeFailure
+from netmrac.wire.timeline import stamp_of_round
+
+from netmrac.agent.group import GroupCore
+from netmrac.model.impairments import LEADER_OUTPUT, REFERENCE, Input
+
+SAME_IN_A_GROUP = ("m", "mode", "ctrl", "dt", "delta", "rounds", "window", "timeout",
+                   "impairments")
+"""AgentConfig fields every agent of a stepped group must share (one set, one timeline)."""
+
+
+def grouped_stepping(mode: str, impairments, hosted: int) -> bool:
+    """Whether ``hosted`` agents of one process are stepped as one set: sync, no impaired
+    links (``impairments`` is "none"), more than one agent."""
+    return hosted > 1 and mode == "sync" and (impairments is None or impairments == "none")
+
+
+def topic_readers(agent_id: int, readers: list[int], groups: list[list[int]], mode: str,
+                  impairments) -> int:
+    """Subscriptions to a topic of ``agent_id`` that the agents ``readers`` hold: one per
+    stepped group they are in (none in ``agent_id``'s own), else one per agent."""
+    host = {i: n for n, ids in enumerate(groups) for i in ids}
+    stepped = [grouped_stepping(mode, impairments, len(ids)) for ids in groups]
+    own = host[agent_id]
+    single = [k for k in readers if not stepped[host[k]]]
+    grouped = {host[k] for k in readers if stepped[host[k]]} - {own}
+    return len(single) + len(grouped)
+
+
+def leader_block_readers(groups: list[list[int]], mode: str, impairments) -> int:
+    """Agent subscriptions to the leader's blocks: one per stepped group, else one per agent."""
+    return sum(1 if grouped_stepping(mode, impairments, len(ids)) else len(ids)
+               for ids in groups)
+
+
+def diverged(name: str, k: int, delta: float) -> NodeFailure:
+    """The one-line failure of an agent whose state left the finite range at round k."""
+    return NodeFailure(f"{name}: diverged (non-finite or > 1e8 state) at t = {k * delta:.4g} s "
+                       f"(round {k}); lower tuner.gamma or timing.dt")
+
+
+class GroupDriver:
+    """Takes the sync rounds of the agent nodes ``members`` (one process) as one set.
+
+    The members' input callbacks hand their values to :meth:`put` and :meth:`put_block`; a
+    round is taken once r, y_l and every remote input of the round are there.
+    """
+
+    def __init__(self, members: list, start_timeout: float):
+        self.members = members
+        first = members[0].cfg
+        for node in members[1:]:
+            for name in SAME_IN_A_GROUP:
+                if getattr(node.cfg, name) != getattr(first, name):
+                    raise ConfigError(f"ros-params of {node.get_name()}", _param(name),
+                                      f"differs from {members[0].get_name()}'s",
+                                      "the same value for every agent of one process "
+                                      "(or one process per agent)")
+        self.core = GroupCore([node.cfg for node in members])
+        self.delta, self.delta_ns, self.rounds = first.delta, members[0].delta_ns, first.rounds
+        self.timeout, self.start_timeout = first.timeout, start_timeout
+        self.y_keys = [Input("y", j) for j in self.core.remote_y]
+        self.e_keys = [Input("e", k) for k in self.core.remote_e]
+        self.needed = frozenset([REFERENCE, LEADER_OUTPUT, *self.y_keys])
+        self.batch_size = members[0].batch_size
+        self.inbox: dict[int, dict[Input, float]] = {}
+        self.e_sent = -1
+        self.y0_sent = False
+        self.finished = False
+        self.last_progress = time.monotonic()
+        self.y_out: list = []               # (row, node) of the members whose y is heard
+        self.e_out: list = []
+        for node in members:
+            node.driver = self
+        # one subscription per remote input and process, on the first member that needs it
+        for key in self.y_keys + self.e_keys:
+            node = next(node for node in members
+                        if key.sender in (node.cfg.in_weights if key.channel == "y"
+                                          else node.cfg.out_weights))
+            node.subs.append(node._subscribe(key))
+
+    # -- inputs ---------------------------------------------------------------------------
+    def put(self, k: int, key: Input, value: float) -> None:
+        """A remote y_j(t_k) or e_j(t_k), checked by the member that subscribes to it."""
+        if k < self.core.round:
+            return           # a duplicate of a round already taken (several members hear j)
+        self._send_y0()
+        self.inbox.setdefault(k, {})[key] = value
+        self._advance()
+
+    def put_block(self, k0: int, rows) -> None:
+        """r and y_l of the rounds k0, k0 + 1, ... (the leader's block, checked)."""
+        self._send_y0()
+        for k, (r, y_l) in enumerate(rows, start=k0):
+            if k >= self.core.round:
+                box = self.inbox.setdefault(k, {})
+                box[REFERENCE] = r
+                box[LEADER_OUTPUT] = y_l
+        self._advance()
+
+    # -- rounds ---------------------------------------------------------------------------
+    def _listened(self) -> None:
+        """Which members' y and e have subscribers: listeners in other processes (matched
+        before time started) and live tools (looked at once per batch)."""
+        self.y_out = [(n, node) for n, node in enumerate(self.members)
+                      if node.pub_y.get_subscription_count() > 0]
+        self.e_out = [(n, node) for n, node in enumerate(self.members)
+                      if node.pub_e is not None and node.pub_e.get_subscription_count() > 0]
+
+    def _send_y0(self) -> None:
+        if not self.y0_sent:
+            # y(t_0) goes out once time has started (as a node alone does: AgentNode._send_y0)
+            self.y0_sent = True
+            self._listened()
+            self._publish_y(0)
+
+    def _publish_y(self, k: int) -> None:
+        if self.y_out:
+            y = self.core.outputs()
+            stamp = stamp_of_round(k, self.delta_ns)
+            for n, node in self.y_out:
+                node.pub_y.publish(node.codec_y.encode(stamp, [float(y[n])]))
+
+    def _advance(self) -> None:
+        core, inbox = self.core, self.inbox
+        while not self.finished:
+            k = core.round
+            box = inbox.get(k)
+            if box is None or not self.needed <= box.keys():
+                return
+            y_remote = [box[key] for key in self.y_keys]
+            y_l = box[LEADER_OUTPUT]
+            stamp = stamp_of_round(k, self.delta_ns)
+            if core.laplacian:
+                if self.e_sent < k:
+                    e = core.errors(y_remote, y_l)
+                    for n, node in self.e_out:
+                        node.pub_e.publish(node.codec_e.encode(stamp, [float(e[n])]))
+                    self.e_sent = k
+                if not all(key in box for key in self.e_keys):
+                    return
+            last = k >= self.rounds
+            rows = core.step(box[REFERENCE], y_remote, y_l, [box[key] for key in self.e_keys],
+                             advance=not last)
+            del inbox[k]
+            now = time.monotonic()
+            self.last_progress = now
+            for node, row in zip(self.members, rows.tolist()):
+                node.last_progress = now
+                node._record(k, stamp, row)
+            if last:
+                for node in self.members:
+                    node._check_publishers()    # an intruder gone before the watchdog looked
+                    node.finished = True
+                self.finished = True
+                return
+            bad = core.diverged()
+            if bad is not None:
+                raise diverged(agent_node(bad), k + 1, self.delta)
+            if (k + 1) % self.batch_size == 0:
+                self._listened()
+            self._publish_y(k + 1)
+
+    # -- watchdog -------------------------------------------------------------------------
+    def watch(self) -> None:
+        """Fail naming the round and the silent topics after ``sync.timeout`` s without one."""
+        if self.finished or not all(node.started for node in self.members):
+            return
+        limit = self.timeout if self.inbox or self.core.round else self.start_timeout
+        if time.monotonic() - self.last_progress > limit:
+            k = self.core.round
+            box = self.inbox.get(k, {})
+            topic = self.members[0]._topic
+            missing = list(dict.fromkeys(topic(key) for key in [*self.needed, *self.e_keys]
+                                         if key not in box))
+            names = ", ".join(node.get_name() for node in self.members)
+            raise NodeFailure(f"{names}: round {k}: nothing heard on {', '.join(missing)} "
+                              f"for {limit:g} s")
+
+
+def _param(field: str) -> str:
+    """The ROS parameter behind an AgentConfig field (for the error line)."""
+    return {"ctrl": "filter/tuner/adaptation", "dt": "timing.dt", "delta": "timing.delta",
+            "rounds": "timing.rounds", "window": "sync.window",
+            "timeout": "sync.timeout"}.get(field, field)

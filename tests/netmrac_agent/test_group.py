@@ -1,0 +1,113 @@
+"""A group of agents stepped as one set (one process, netmrac.agent.group) equals the network."""
+import numpy as np
+import pytest
+
+from netmrac.agent.core import AgentCore
+from netmrac.agent.group import GroupCore
+from netmrac.agent.params import agent_config, agent_parameters
+from netmrac.model.scenario import load_scenario
+from netmrac.sim.network import leader_outputs, simulate
+
+# graph, tuner, error form, the processes (groups of agent ids; a lone id is an AgentCore)
+CASES = [("cyclic_5.yaml", "ht1", "laplacian", [[1, 2, 3], [4], [5]]),
+         ("path_5.yaml", "ht2", "laplacian", [[1, 3, 5], [2, 4]]),
+         ("star_5.yaml", "gradient", "local", [[2, 3, 4, 5], [1]]),
+         ("random_9.yaml", "ht2", "local", [[1, 2, 3, 4, 5, 6, 7, 8, 9]]),
+         ("random_9.yaml", "ht1", "laplacian", [[9, 1, 5], [2, 3, 4], [6, 7, 8]])]
+
+
+def group_core(s, ids):
+    return GroupCore([agent_config(agent_parameters(s, i)) for i in ids])
+
+
+@pytest.mark.parametrize("graph, kind, error, processes", CASES,
+                         ids=[f"{c[0][:-5]}-{c[1]}-{c[2]}-{len(c[3])}" for c in CASES])
+def test_groups_and_lone_agents_reproduce_the_network(scenario_file, graph, kind, error,
+                                                      processes):
+    """Processes exchange only what crosses between them (remote y and e), as the nodes do."""
+    s = load_scenario(scenario_file("default", graph=graph, tuner={"kind": kind, "gamma": 2.0,
+                                                                   "beta": 3.0, "mu": 0.05},
+                                    adaptation={"error": error}, timing={"duration": 1.0}))
+    traj = simulate(s)
+    groups = [group_core(s, ids) for ids in processes if len(ids) > 1]
+    lone = {ids[0]: AgentCore.from_scenario(s, ids[0]) for ids in processes if len(ids) == 1}
+    m = s.m
+    y_rows, e_rows, u_rows, g_rows, theta_rows = [], [], [], [], []
+    for k in range(s.timing.rounds + 1):
+        y = {i: c.output() for i, c in lone.items()}
+        for g in groups:
+            y.update(zip(g.ids, g.outputs()))
+        y_l = traj.y_leader[k]
+        e = {i: c.error({j: y[j] for j in c.in_neighbours}, y_l) for i, c in lone.items()}
+        for g in groups:
+            e.update(zip(g.ids, g.errors([y[j] for j in g.remote_y], y_l)))
+        last = k == s.timing.rounds
+        rows = {}
+        for g in groups:
+            block = g.step(traj.r[k], [y[j] for j in g.remote_y], y_l,
+                           [e[j] for j in g.remote_e], advance=not last)
+            rows.update(zip(g.ids, block))
+        for i, c in lone.items():
+            rows[i] = np.array(c.step(traj.r[k], {j: y[j] for j in c.in_neighbours}, y_l,
+                                      {j: e[j] for j in c.out_neighbours},
+                                      advance=not last).values())
+        y_rows.append([rows[i][0] for i in range(1, m + 1)])
+        e_rows.append([rows[i][1] for i in range(1, m + 1)])
+        u_rows.append([rows[i][2] for i in range(1, m + 1)])
+        g_rows.append([rows[i][3] for i in range(1, m + 1)])
+        theta_rows.append([rows[i][4:4 + traj.theta.shape[2]] for i in range(1, m + 1)])
+    np.testing.assert_allclose(np.array(y_rows), traj.y, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(np.array(e_rows), traj.e, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(np.array(u_rows), traj.u, rtol=1e-10, atol=1e-10)
+    np.testing.assert_allclose(np.array(theta_rows), traj.theta, rtol=1e-10, atol=1e-10)
+    # g = e (local) or L_m^T e = e - A_m^T e (Eq. 22), from the simulated errors
+    g = traj.e - traj.e @ s.graph.adjacency if error == "laplacian" else traj.e
+    np.testing.assert_allclose(np.array(g_rows), g, rtol=1e-10, atol=1e-10)
+
+
+def test_a_group_knows_what_crosses_its_border(scenario_file):
+    s = load_scenario(scenario_file("default", graph="path_5.yaml",
+                                    adaptation={"error": "laplacian"}))
+    W = s.graph.adjacency               # W[i-1, j-1] = w_ij: agent i hears agent j
+    ids = [1, 2]
+    g = group_core(s, ids)
+    heard = sorted({j + 1 for i in ids for j in np.flatnonzero(W[i - 1])} - set(ids))
+    listeners = sorted({k + 1 for i in ids for k in np.flatnonzero(W[:, i - 1])} - set(ids))
+    assert g.remote_y == heard and g.remote_e == listeners
+    assert heard or listeners            # the case crosses the group's border
+
+
+def test_a_diverging_group_names_its_member(scenario_file):
+    s = load_scenario(scenario_file("default", graph="star_5.yaml", tuner={"gamma": 1e7},
+                                    timing={"duration": 2.0}))
+    g = group_core(s, [1, 2, 3, 4, 5])
+    y_l = leader_outputs(s)[1]
+    for k in range(s.timing.rounds):
+        g.step(1.0, [], y_l[k])
+        if g.diverged() is not None:
+            break
+    assert g.diverged() in {1, 2, 3, 4, 5}
+
+
+def test_a_topic_has_one_reader_per_stepped_process_and_one_per_lone_agent():
+    from netmrac.agent.group_driver import leader_block_readers, topic_readers
+    groups = [[1, 2, 3], [4, 5, 6], [7]]
+    # agent 1's readers 2, 3 (its own process), 4, 5 (one process), 7 (alone)
+    assert topic_readers(1, [2, 3, 4, 5, 7], groups, "sync", "none") == 2
+    # realtime and impaired links keep one core, one subscription per agent
+    assert topic_readers(1, [2, 3, 4, 5, 7], groups, "realtime", "none") == 5
+    assert topic_readers(1, [2, 3, 4, 5, 7], groups, "sync", object()) == 5
+    assert leader_block_readers(groups, "sync", "none") == 3
+    assert leader_block_readers(groups, "realtime", "none") == 7
+
+
+@pytest.mark.parametrize("value, fix", [(-1, "an integer >= 0"), (5, "0..4"),
+                                        (True, "an integer >= 0")])
+def test_reader_counts_are_checked(scenario_file, value, fix):
+    from netmrac.base.errors import ConfigError
+    s = load_scenario(scenario_file("default", graph="star_5.yaml"))
+    params = agent_parameters(s, 2, readers=(1, 0))
+    assert agent_config(params).y_readers == 1
+    params["sync.y_readers"] = value
+    with pytest.raises(ConfigError, match=r"sync\.y_readers.*" + fix):
+        agent_config(params)
