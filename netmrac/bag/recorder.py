@@ -24,6 +24,7 @@ import stat
 import time
 from pathlib import Path
 
+import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Int64, String
@@ -175,31 +176,28 @@ class RecorderNode(Node):
             raise NodeFailure(f"recorder: {source}: rounds {k0}..{k0 + len(rows) - 1} after "
                               f"round {self.last[source]} (a batch was lost or repeated)")
         now = time.time_ns()
-        writes = []
+        stamps = stamp_of_round(np.arange(k0, k0 + len(rows), dtype=np.int64), self.delta_ns)
         if source == LEADER_BLOCK:
-            codec_r, codec_y = self._codec(frame_id, ["r"]), self._codec(frame_id, ["y"])
-            clock = CLOCK in self.channels
-            for k, (r, y) in enumerate(rows.tolist(), start=k0):
-                t = stamp_of_round(k, self.delta_ns)
-                writes += [(LEADER_R, codec_r.encode(t, [r])), (LEADER_Y, codec_y.encode(t, [y]))]
-                if clock:
-                    writes.append((CLOCK, self.clock_codec.encode(t)))
+            columns = [(LEADER_R, self._codec(frame_id, ["r"]).encode_rows(stamps, rows[:, 0:1])),
+                       (LEADER_Y, self._codec(frame_id, ["y"]).encode_rows(stamps, rows[:, 1:2]))]
+            if CLOCK in self.channels:
+                columns.append((CLOCK, [self.clock_codec.encode(int(t)) for t in stamps]))
             self.time_started = True
         else:
             topics = self.sources[source]
-            codec_s = self._codec(frame_id, names)
-            codec_y, codec_e = self._codec(frame_id, ["y"]), self._codec(frame_id, ["e"])
             y_at = names.index("y")
-            e_at = names.index("e") if topics[2] in self.channels else None
-            for k, row in enumerate(rows.tolist(), start=k0):
-                t = stamp_of_round(k, self.delta_ns)
-                writes += [(topics[0], codec_y.encode(t, [row[y_at]])),
-                           (topics[1], codec_s.encode(t, row))]
-                if e_at is not None:
-                    writes.append((topics[2], codec_e.encode(t, [row[e_at]])))
+            columns = [(topics[0], self._codec(frame_id, ["y"]).encode_rows(
+                           stamps, rows[:, y_at:y_at + 1])),
+                       (topics[1], self._codec(frame_id, names).encode_rows(stamps, rows))]
+            if topics[2] in self.channels:
+                e_at = names.index("e")
+                columns.append((topics[2], self._codec(frame_id, ["e"]).encode_rows(
+                    stamps, rows[:, e_at:e_at + 1])))
+        # round by round, the topics of a round together (as they were published)
+        channel_ids = [self.channels[topic] for topic, _ in columns] * len(rows)
+        payloads = [p for per_round in zip(*(col for _, col in columns)) for p in per_round]
         try:
-            for topic, payload in writes:
-                self.writer.write(self.channels[topic], payload, now, now)
+            self.writer.write_many(channel_ids, payloads, now)
         except OSError as exc:       # e.g. a full disk: one line; the chunks written stay readable
             raise NodeFailure(f"recorder: cannot write the bag {self.writer.bag_dir}: "
                               f"{exc.strerror or exc}") from None

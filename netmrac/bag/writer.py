@@ -6,6 +6,7 @@ Messages are written as the raw CDR bytes a publisher sent; nothing is re-encode
 from __future__ import annotations
 
 import os
+import struct
 import time
 from importlib import metadata as _package_metadata
 from pathlib import Path
@@ -16,6 +17,7 @@ import yaml
 from mcap.writer import LIBRARY_IDENTIFIER as MCAP_LIBRARY
 from mcap.writer import CompressionType
 from mcap.writer import Writer as McapWriter
+from mcap.records import MessageIndex
 
 from netmrac.bag.schema import message_definition, type_description_hash
 from netmrac.base.errors import ConfigError
@@ -258,6 +260,54 @@ class BagWriter:
         if log_time_ns > self._end_ns:
             self._end_ns = log_time_ns
 
+    def write_many(self, channel_ids: list[int], payloads: list[bytes], log_time_ns: int) -> None:
+        """Append the messages ``payloads`` on ``channel_ids``, all logged at ``log_time_ns``.
+
+        The same records and indices as one :meth:`write` each; a recorder writes a batch of
+        rounds at once, so the per-message work of the mcap writer (a record object, six
+        stream writes) is done here with one pack per message.
+        """
+        fast = _fast_chunk(self._mcap)
+        if fast is None or len(set(channel_ids) - self._by_channel.keys()) or self._closed:
+            for channel_id, data in zip(channel_ids, payloads):
+                self.write(channel_id, data, log_time_ns, log_time_ns)
+            return
+        builder, stats, finish, limit = fast
+        pack, counts, by_channel = _MESSAGE_HEADER.pack, stats.channel_message_counts, \
+            self._by_channel
+        i, n = 0, len(payloads)
+        while i < n:                 # a segment per chunk: the chunk is cut where write cuts it
+            buffer, indices = builder.record_writer._buffer, builder.message_indices
+            tell, put, first = buffer.tell, buffer.write, i
+            while i < n:
+                channel_id, data = channel_ids[i], payloads[i]
+                index = indices.get(channel_id)
+                if index is None:
+                    index = indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
+                index.records.append((log_time_ns, tell()))
+                put(pack(0x05, len(data) + 22, channel_id, 0, log_time_ns, log_time_ns))
+                put(data)
+                counts[channel_id] += 1
+                by_channel[channel_id].count += 1
+                i += 1
+                if tell() > limit:
+                    break
+            if builder.num_messages == 0:
+                builder.message_start_time = log_time_ns
+            else:
+                builder.message_start_time = min(builder.message_start_time, log_time_ns)
+            builder.message_end_time = max(builder.message_end_time, log_time_ns)
+            builder.num_messages += i - first
+            finish()
+        if n:
+            stats.message_start_time = log_time_ns if stats.message_count == 0 else \
+                min(stats.message_start_time, log_time_ns)
+            stats.message_end_time = max(stats.message_end_time, log_time_ns)
+            stats.message_count += n
+            if self._start_ns is None or log_time_ns < self._start_ns:
+                self._start_ns = log_time_ns
+            self._end_ns = max(self._end_ns, log_time_ns)
+
     # -- metadata and attachments --------------------------------------------------------------
 
     def add_metadata(self, name: str, data: dict[str, str]) -> None:
@@ -365,3 +415,20 @@ def _parse_qos(qos_yaml: str, where: str) -> list[dict[str, object]]:
         raise ConfigError(where, "offered_qos_profiles", "is not a list of QoS mappings",
                           allowed="the format of offered_qos_yaml()")
     return profiles
+
+
+_MESSAGE_HEADER = struct.Struct("<BQHIQQ")   # MCAP Message: opcode, length, channel, seq, times
+
+
+def _fast_chunk(writer: McapWriter):
+    """(chunk builder, statistics, finish-if-full, chunk size) of an mcap Writer, or None when
+    this mcap does not have them as 1.5-1.6 does (BagWriter.write_many then writes one by one)."""
+    builder = getattr(writer, "_Writer__chunk_builder", None)
+    stats = getattr(writer, "_Writer__statistics", None)
+    finish = getattr(writer, "_Writer__maybe_finalize_chunk", None)
+    limit = getattr(writer, "_Writer__chunk_size", None)
+    record_writer = getattr(builder, "record_writer", None)
+    if None in (builder, stats, finish, limit) or not hasattr(record_writer, "_buffer") \
+            or not hasattr(builder, "message_indices"):
+        return None
+    return builder, stats, finish, limit

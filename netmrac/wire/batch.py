@@ -68,13 +68,34 @@ class BatchCodec:
         return bytes(buf)
 
 
+_LAYOUTS: dict[int, list[tuple]] = {}
+MAX_LAYOUTS = 1024     # distinct batch layouts remembered (a run has about 2 per source)
+
+
+def _known_layout(data: bytes):
+    """The layout of ``data`` (cdr._layout), remembered: a source's batches differ only in
+    their stamp (bytes 4..12) and values, so every other byte identifies the layout."""
+    for layout, body, tail in _LAYOUTS.get(len(data), ()):
+        if data[:4] == body[:4] and data[12:layout.position_offset] == body[4:] \
+                and data[len(data) - len(tail):] == tail:
+            return layout
+    layout = _layout(data)
+    if layout is not None:
+        if sum(map(len, _LAYOUTS.values())) >= MAX_LAYOUTS:
+            _LAYOUTS.clear()
+        end = layout.position_offset + 8 * layout.n_position
+        body = bytes(data[:4]) + bytes(data[12:layout.position_offset])
+        _LAYOUTS.setdefault(len(data), []).append((layout, body, bytes(data[end:])))
+    return layout
+
+
 def read_batch(data: bytes) -> tuple[str, tuple[str, ...], int, np.ndarray]:
     """(frame_id, field names, stamp of the first round in ns, values (n rounds x fields)).
 
     Raises ValueError for a payload that is not a batch (not a little-endian plain-CDR
     JointState, no names, or a position count that is not a whole number of rounds).
     """
-    layout = _layout(data)
+    layout = _known_layout(data)
     if layout is None or layout.byte_order != "<" or not layout.names \
             or layout.n_position % len(layout.names):
         raise ValueError("not a netmrac batch (JointState with names and whole rounds)")

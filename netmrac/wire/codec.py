@@ -64,6 +64,20 @@ class SampleCodec:
         self._values.pack_into(buf, self._offset, *values)
         return bytes(buf)
 
+    def encode_rows(self, stamps: np.ndarray, rows: np.ndarray) -> list[bytes]:
+        """The samples of ``rows`` (n x fields) stamped ``stamps`` (n ns), built at once:
+        byte for byte what :meth:`encode` makes of each row (a recorder writes batches)."""
+        n, size = len(rows), len(self._template)
+        stamps = np.asarray(stamps, dtype=np.int64)
+        buf = np.empty((n, size), dtype=np.uint8)
+        buf[:] = np.frombuffer(bytes(self._template), dtype=np.uint8)
+        buf[:, 4:8] = (stamps // 1_000_000_000).astype("<i4").view(np.uint8).reshape(n, 4)
+        buf[:, 8:12] = (stamps % 1_000_000_000).astype("<u4").view(np.uint8).reshape(n, 4)
+        values = np.ascontiguousarray(rows, dtype="<f8").reshape(n, self.n)
+        buf[:, self._offset:self._offset + 8 * self.n] = values.view(np.uint8)
+        blob = buf.tobytes()
+        return [blob[i:i + size] for i in range(0, n * size, size)]
+
 
 class SampleDecoder:
     """Read the values of JointState samples from one topic (layout learnt from the first)."""

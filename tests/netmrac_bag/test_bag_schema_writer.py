@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 from bag_synthetic import JOINT_STATE, joint_state, wire_bytes
 from mcap_ros2._dynamic import generate_dynamic
 
@@ -113,3 +114,47 @@ def test_writer_keeps_given_qos_and_lz4(tmp_path: Path):
         writer.write("/leader/r", wire_bytes(joint_state(0, "leader", ["r"], [2.0])), 1)
     assert netmrac.bag.read_topics(tmp_path / "b")["/leader/r"].offered_qos_profiles == qos
     assert "best_effort" in (tmp_path / "b" / "metadata.yaml").read_text()
+
+
+@pytest.mark.parametrize("fast", [True, False], ids=["into-the-chunk", "one-by-one"])
+def test_writing_many_at_once_makes_the_bag_one_write_each_makes(tmp_path: Path, monkeypatch,
+                                                                 fast: bool):
+    """write_many (the recorder's batches) against write: the same messages, times, counts
+    and summary, also across chunk boundaries, read back by netmrac, mcap and rosbags."""
+    from mcap.reader import make_reader
+    from rosbags.highlevel import AnyReader
+
+    import netmrac.bag.writer as writer_module
+    if not fast:
+        monkeypatch.setattr(writer_module, "_fast_chunk", lambda writer: None)
+    payloads = [wire_bytes(joint_state(k, f"agent_{k % 3}", ["y"], [k * 0.5]))
+                for k in range(600)]
+    bags = {}
+    for name in ("one", "many"):
+        with BagWriter(tmp_path / name, chunk_size=4096) as writer:
+            ids = [writer.add_topic(f"/agent_{i}/y", JOINT_STATE) for i in range(3)]
+            channels = [ids[k % 3] for k in range(600)]
+            for start in range(0, 600, 50):          # 12 batches, each logged at one time
+                part = slice(start, start + 50)
+                if name == "one":
+                    for c, p in zip(channels[part], payloads[part]):
+                        writer.write(c, p, 1000 + start)
+                else:
+                    writer.write_many(channels[part], payloads[part], 1000 + start)
+        bags[name] = tmp_path / name
+    raw = {name: [(m.topic, m.log_time_ns, bytes(m.data)) for m in netmrac.bag.read_raw(path)]
+           for name, path in bags.items()}
+    assert raw["many"] == raw["one"] and len(raw["one"]) == 600
+    summaries = {}
+    for name, path in bags.items():
+        with open(next(path.glob("*.mcap")), "rb") as f:
+            stats = make_reader(f).get_summary().statistics
+        summaries[name] = (stats.message_count, dict(stats.channel_message_counts),
+                           stats.message_start_time, stats.message_end_time, stats.chunk_count)
+        with AnyReader([path]) as reader:
+            assert sum(1 for _ in reader.messages()) == 600
+    assert summaries["many"] == summaries["one"]
+    assert summaries["one"][4] > 1                    # chunks were cut in between
+    meta = [yaml.safe_load((path / "metadata.yaml").read_text()) for path in bags.values()]
+    assert meta[0]["rosbag2_bagfile_information"]["message_count"] == \
+        meta[1]["rosbag2_bagfile_information"]["message_count"] == 600

@@ -62,3 +62,21 @@ def test_recorder_sources_of_the_bag_topics():
                        "/agent_2/batch": ("/agent_2/y", "/agent_2/state", "/agent_2/e")}
     with pytest.raises(ConfigError, match="topics"):
         batch_sources(["/leader/r", "/other"])
+
+
+def test_batches_of_one_length_with_other_names_are_read_as_they_are():
+    """read_batch remembers layouts; a batch of the same size with other names, frame or
+    counts is walked anew (the remembered bytes are all but the stamp and the values)."""
+    a = BatchCodec("agent_1", ["y", "e"]).encode(10**9, [[1.0, 2.0]] * 4)
+    b = BatchCodec("agent_2", ["y", "u"]).encode(2 * 10**9, [[3.0, 4.0]] * 4)
+    c = BatchCodec("agent_3", ["y", "e"]).encode(0, [[5.0, 6.0]] * 3)   # a shorter last batch
+    assert len(a) == len(b)
+    for _ in range(2):
+        assert read_batch(a)[:3] == ("agent_1", ("y", "e"), 10**9)
+        assert read_batch(b)[:3] == ("agent_2", ("y", "u"), 2 * 10**9)
+        frame, names, _, values = read_batch(c)
+        assert (frame, names, values.shape) == ("agent_3", ("y", "e"), (3, 2))
+    broken = bytearray(a)
+    broken[-8:] = (7).to_bytes(4, "little") + bytes(4)   # a velocity[] the payload lacks
+    with pytest.raises(ValueError):
+        read_batch(bytes(broken))

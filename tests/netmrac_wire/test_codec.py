@@ -123,3 +123,15 @@ def test_coupling_topics() -> None:
     for topic in ("/agent_1/state", "/agent_1/batch", "/leader/y", "/agent_x/y", "/agent_/y",
                   "/ns/agent_1/y", "/clock", "y"):
         assert not is_coupling_topic(topic), topic
+
+
+@pytest.mark.parametrize("fields", ["y", "y e u g theta_0 theta_1 xi_0 xi_1"])
+def test_rows_are_encoded_as_one_sample_each(fields: str) -> None:
+    """The recorder's batch encoder makes byte for byte what encode makes of each row."""
+    codec = SampleCodec("agent_12", fields.split())
+    rng = np.random.default_rng(3)
+    rows = rng.normal(size=(17, len(fields.split()))) * 1e5
+    stamps = np.array([0, 1, 999_999_999, 10**9, 5 * 10**9 + 7] + [10**12 + k for k in range(12)])
+    assert codec.encode_rows(stamps, rows) == [codec.encode(int(t), row.tolist())
+                                               for t, row in zip(stamps, rows)]
+    assert codec.encode_rows(np.array([], dtype=np.int64), rows[:0]) == []
