@@ -15,7 +15,8 @@ import time
 
 from netmrac.base.errors import ConfigError
 from netmrac.wire import agent_node
-from netmrac.wire.node_tools import NodeFailure
+from netmrac.wire.node_tools import NodeFailure, say, steady_timer
+from netmrac.wire.waitloop import PASSIVE
 from netmrac.wire.timeline import stamp_of_round
 
 from netmrac.agent.group import GroupCore
@@ -27,9 +28,10 @@ SAME_IN_A_GROUP = ("m", "mode", "ctrl", "dt", "delta", "rounds", "window", "time
 
 
 def grouped_stepping(mode: str, impairments, hosted: int) -> bool:
-    """Whether ``hosted`` agents of one process are stepped as one set: sync, no impaired
-    links (``impairments`` is "none"), more than one agent."""
-    return hosted > 1 and mode == "sync" and (impairments is None or impairments == "none")
+    """Whether ``hosted`` agents of one process are stepped as one set: more than one agent
+    and no impaired links (``impairments`` is "none"), in either mode."""
+    return hosted > 1 and mode in ("sync", "realtime") and \
+        (impairments is None or impairments == "none")
 
 
 def topic_readers(agent_id: int, readers: list[int], groups: list[list[int]], mode: str,
@@ -57,10 +59,13 @@ def diverged(name: str, k: int, delta: float) -> NodeFailure:
 
 
 class GroupDriver:
-    """Takes the sync rounds of the agent nodes ``members`` (one process) as one set.
+    """Takes the rounds of the agent nodes ``members`` (one process) as one set.
 
-    The members' input callbacks hand their values to :meth:`put` and :meth:`put_block`; a
-    round is taken once r, y_l and every remote input of the round are there.
+    The members' input callbacks hand their values to :meth:`put` and :meth:`put_block`.
+    Sync: a round is taken once r, y_l and every remote input of the round are there.
+    Realtime: one wall-clock timer for the group takes every round that is due, with the
+    latest remote values (hold) and the group's own values of the round; ``age_<j>`` of an
+    agent of the group is the age of the round itself.
     """
 
     def __init__(self, members: list, start_timeout: float):
@@ -87,18 +92,25 @@ class GroupDriver:
         self.last_progress = time.monotonic()
         self.y_out: list = []               # (row, node) of the members whose y is heard
         self.e_out: list = []
+        self.realtime = first.mode == "realtime"
+        self.latest: dict[Input, tuple[int, float]] = {}   # realtime: (round, value) held
+        self.ahead: dict[int, tuple[float, float]] = {}    # realtime: r, y_l of coming rounds
+        self.t0_wall: float | None = None
+        self.tick_timer = None
+        self.missed = 0
         for node in members:
             node.driver = self
-        # one subscription per remote input and process, on the first member that needs it
-        for key in self.y_keys + self.e_keys:
-            node = next(node for node in members
-                        if key.sender in (node.cfg.in_weights if key.channel == "y"
-                                          else node.cfg.out_weights))
-            node.subs.append(node._subscribe(key))
+        # one subscription per remote input and process, on the first member (whose timer
+        # takes them in realtime mode: netmrac.wire.waitloop.PASSIVE)
+        lead = members[0]
+        lead.subs += [lead._subscribe(key) for key in self.y_keys + self.e_keys]
 
     # -- inputs ---------------------------------------------------------------------------
     def put(self, k: int, key: Input, value: float) -> None:
         """A remote y_j(t_k) or e_j(t_k), checked by the member that subscribes to it."""
+        if self.realtime:
+            self.latest[key] = (k, value)
+            return
         if k < self.core.round:
             return           # a duplicate of a round already taken (several members hear j)
         self._send_y0()
@@ -107,6 +119,9 @@ class GroupDriver:
 
     def put_block(self, k0: int, rows) -> None:
         """r and y_l of the rounds k0, k0 + 1, ... (the leader's block, checked)."""
+        if self.realtime:      # held until the tick of their round
+            self.ahead.update(enumerate(rows, start=k0))
+            return
         self._send_y0()
         for k, (r, y_l) in enumerate(rows, start=k0):
             if k >= self.core.round:
@@ -178,10 +193,77 @@ class GroupDriver:
                 self._listened()
             self._publish_y(k + 1)
 
+    # -- realtime -------------------------------------------------------------------------
+    def start(self, t0_wall: float, tick_offset_s: float) -> None:
+        """Realtime: tick at the round boundaries t0 + k Delta (+ ``tick_offset_s``), as a node
+        alone does (AgentNode._on_start); the remote inputs are taken at the ticks."""
+        if self.tick_timer is not None:
+            return
+        self.t0_wall = t0_wall
+        phase = (time.monotonic() - t0_wall) % self.delta
+        time.sleep(self.delta - phase + tick_offset_s)
+        lead = self.members[0]
+        self.tick_timer = steady_timer(lead, self.delta, self._tick)
+        for sub in lead.subs:
+            setattr(sub, PASSIVE, True)
+        # per member: the inputs whose age it records (AgentNode._sources order)
+        self.age_keys = [node.outputs_heard for node in self.members]
+        self._listened()
+        self._tick()
+
+    def _tick(self) -> None:
+        """Take every round that is due by the wall clock; a round taken late is a miss."""
+        due = int((time.monotonic() - self.t0_wall) / self.delta)
+        while not self.finished and self.core.round <= due:
+            late = self.core.round < due
+            self._realtime_round()
+            self.missed += int(late)
+
+    def _realtime_round(self) -> None:
+        core, latest = self.core, self.latest
+        k = core.round
+        now = time.monotonic()
+        if k in self.ahead:              # round k's r and y_l from the leader's block
+            r, y_l = self.ahead.pop(k)
+            latest[REFERENCE] = (k, r)
+            latest[LEADER_OUTPUT] = (k, y_l)
+        held = {key: latest.get(key, (0, 0.0)) for key in
+                (REFERENCE, LEADER_OUTPUT, *self.y_keys, *self.e_keys)}
+        y_remote = [held[key][1] for key in self.y_keys]
+        y_l = held[LEADER_OUTPUT][1]
+        stamp = stamp_of_round(k, self.delta_ns)
+        if self.e_out:
+            e = core.errors(y_remote, y_l)
+            for n, node in self.e_out:
+                node.pub_e.publish(node.codec_e.encode(stamp, [float(e[n])]))
+        self._publish_y(k)
+        last = k >= self.rounds
+        rows = core.step(held[REFERENCE][1], y_remote, y_l, [held[key][1] for key in self.e_keys],
+                         advance=not last)
+        # age: wall time since the sample's round began; the group's own values are round k's
+        t0, delta = self.t0_wall, self.delta
+        age = {key: now - (t0 + kk * delta) for key, (kk, _) in held.items()}
+        own = now - (t0 + k * delta)
+        for node, row, keys in zip(self.members, rows.tolist(), self.age_keys):
+            node._record(k, stamp, row + [age.get(key, own) for key in keys] + [self.missed])
+        if last:
+            for node in self.members:
+                node._check_publishers()
+                node.finished = True
+                say(node, f"{node.get_name()}: missed {self.missed} of {self.rounds + 1} "
+                          "deadlines")
+            self.finished = True
+            return
+        bad = core.diverged()
+        if bad is not None:
+            raise diverged(agent_node(bad), k + 1, self.delta)
+        if (k + 1) % self.batch_size == 0:
+            self._listened()
+
     # -- watchdog -------------------------------------------------------------------------
     def watch(self) -> None:
         """Fail naming the round and the silent topics after ``sync.timeout`` s without one."""
-        if self.finished or not all(node.started for node in self.members):
+        if self.finished or self.realtime or not all(node.started for node in self.members):
             return
         limit = self.timeout if self.inbox or self.core.round else self.start_timeout
         if time.monotonic() - self.last_progress > limit:

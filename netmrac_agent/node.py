@@ -249,11 +249,11 @@ class AgentNode(Node):
         values = self._block_guard(batch_end(k0, self.batch_size, self.rounds) + 1 - k0) \
             .check(data)                     # [r, y_l] of each round, one after the other
         rows = zip(values[0::2], values[1::2])
-        if self.realtime:      # held until the tick of their round
-            self.ahead.update(enumerate(rows, start=k0))
-            return
         if self.driver is not None:
             self.driver.put_block(k0, rows)
+            return
+        if self.realtime:      # held until the tick of their round
+            self.ahead.update(enumerate(rows, start=k0))
             return
         self._send_y0()
         for k, (r, y_l) in enumerate(rows, start=k0):
@@ -302,11 +302,11 @@ class AgentNode(Node):
         # the sender's layout, a valid stamp and a finite value
         value = self.input_guards[key].check(data)[0]
         k = round_of_stamp(stamp_ns(data), self.delta_ns)
-        if self.realtime:
-            self.latest[key] = (k, value)
-            return
         if self.driver is not None:
             self.driver.put(k, key, value)
+            return
+        if self.realtime:
+            self.latest[key] = (k, value)
             return
         if k < self.core.round:
             return            # a duplicate of a round already taken (cannot happen with DDS)
@@ -371,6 +371,10 @@ class AgentNode(Node):
     def _on_start(self, msg):
         """Realtime: every node counts rounds from the leader's wall-clock start, so a node
         that was late (or starved) catches up instead of running behind its neighbours."""
+        if self.driver is not None:         # one timer for the group
+            if self is self.driver.members[0]:
+                self.driver.start(time.monotonic() - (time.time() - msg.data), TICK_OFFSET_S)
+            return
         if self.tick_timer is None:
             self.t0_wall = time.monotonic() - (time.time() - msg.data)
             # the ticks fire just after the round boundaries t0 + k Delta: a timer started

@@ -94,11 +94,11 @@ def test_a_topic_has_one_reader_per_stepped_process_and_one_per_lone_agent():
     groups = [[1, 2, 3], [4, 5, 6], [7]]
     # agent 1's readers 2, 3 (its own process), 4, 5 (one process), 7 (alone)
     assert topic_readers(1, [2, 3, 4, 5, 7], groups, "sync", "none") == 2
-    # realtime and impaired links keep one core, one subscription per agent
-    assert topic_readers(1, [2, 3, 4, 5, 7], groups, "realtime", "none") == 5
+    assert topic_readers(1, [2, 3, 4, 5, 7], groups, "realtime", "none") == 2
+    # impaired links keep one core, one subscription per agent
     assert topic_readers(1, [2, 3, 4, 5, 7], groups, "sync", object()) == 5
     assert leader_block_readers(groups, "sync", "none") == 3
-    assert leader_block_readers(groups, "realtime", "none") == 7
+    assert leader_block_readers(groups, "realtime", object()) == 7
 
 
 @pytest.mark.parametrize("value, fix", [(-1, "an integer >= 0"), (5, "0..4"),

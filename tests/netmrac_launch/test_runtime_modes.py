@@ -10,6 +10,7 @@ import yaml
 from runtime_helpers import ROOT, write_case
 
 from netmrac.analysis.bag_trajectory import load_run
+from netmrac.bag.reader import read_topics
 from netmrac.model.scenario import load_scenario
 from netmrac.launch.domains import reserve_domain
 from netmrac.launch.environment import child_environment
@@ -43,6 +44,33 @@ def test_realtime_run_completes_and_records_ages(tmp_path):
         profiles = topics[name]
         profiles = yaml.safe_load(profiles) if isinstance(profiles, str) else profiles
         assert profiles and {p["reliability"] for p in profiles} == {reliability}, (name, profiles)
+
+
+@pytest.mark.parametrize("group", [2, 4])
+def test_a_grouped_realtime_run_ticks_once_per_process(tmp_path, group):
+    """Realtime agents of one process are stepped as one set by one timer: the group's own
+    outputs are those of the round (age of the round), remote ones the latest heard."""
+    scenario = load_scenario(write_case(tmp_path, "star", 4, duration=0.5, delta=0.01,
+                                        error="laplacian"))
+    result = launch(scenario, LaunchOptions(mode="realtime", out=tmp_path / "runs",
+                                            group=group))
+    assert result.code == 0
+    topics = read_topics(result.bag)
+    assert {t: info.message_count for t, info in topics.items()} == \
+        {t: scenario.timing.rounds + 1 for t in run_topics(4, True, clock=False)}
+    traj = load_run(result.bag).trajectory
+    ages, missed = traj.extra["age"], traj.extra["missed"]
+    # ring 1-2-3-4-1: agent 1 hears 2 (its own process) and 4 (its own with --group 4 only)
+    own, other = ages[1]["2"], ages[1]["4"]
+    assert own.min() >= -1e-3
+    if group == 4:
+        np.testing.assert_array_equal(own, other)       # both are of the round
+    else:
+        assert np.all(other >= own - 1e-9)     # the latest heard is of this round or older
+    for i in range(2, group + 1):       # one timer: the members of a process miss together
+        np.testing.assert_array_equal(missed[i], missed[1])
+    stdout = (result.run_dir / "logs" / f"agents_1-{group}.log").read_text()
+    assert all(f"agent_{i}: missed" in stdout for i in range(1, group + 1))
 
 
 def test_nodes_started_by_hand_from_params_files(tmp_path):
