@@ -6,6 +6,7 @@ ROS domain, nothing subscribed) and feeds it round after round the bytes its sub
 would take: the leader's blocks and the two neighbours' y samples. Prints the CPU time, per round:
 
 * ``core.step`` alone (the mathematics: Eqs. 13-22 and one RK4 step) and its RK4 part;
+* the same round of all 13 agents as one set (``GroupCore.step``: a process of ``--group 13``);
 * the node's whole path (guards, inbox, the step, y publish, batches to the recorder) and the
   same path with the step stubbed out;
 * one wake-up of the spin loop's wait set (netmrac.wire.waitloop) with and without the seven
@@ -27,7 +28,8 @@ import numpy as np
 import yaml
 
 import netmrac as nm
-from netmrac.agent.params import agent_parameters, without_empty_lists
+from netmrac.agent.group import GroupCore
+from netmrac.agent.params import agent_config, agent_parameters, without_empty_lists
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import run_cli
 from netmrac.graph.generators import make_graph
@@ -76,6 +78,10 @@ def main() -> int:
                   f"{core.set.nq} states, {n} rounds")
             step_us = per_call_us(lambda: core.step(0.5, y_nb, 0.3, {}), n)
             rk4_us = per_call_us(core.set.stepper(scenario.timing.dt).step, n)
+            # the same round for all 13 agents of one process (--group 13, GroupDriver)
+            group = GroupCore([agent_config(agent_parameters(scenario, i))
+                               for i in scenario.graph.agent_ids])
+            group_us = per_call_us(lambda: group.step(0.5, [], 0.3), n)
 
             node = AgentNode(AGENT)
             node.started = True
@@ -139,6 +145,8 @@ def main() -> int:
         finally:
             rclpy.shutdown()
     rows = [("core.step (the mathematics)", step_us), ("  of which one RK4 step", rk4_us),
+            ("GroupCore.step, all 13 agents of a process", group_us),
+            ("  per agent", group_us / 13),
             ("node path per round, with the step", path_us),
             ("node path per round, step stubbed", stub_us),
             (f"one wake-up, {len(subs)} subscriptions + {len(timers)} timers", wait_plain),

@@ -69,7 +69,10 @@ class GroupDriver:
     """
 
     def __init__(self, members: list, start_timeout: float):
-        self.members = members
+        self.members = members = sorted(members, key=lambda node: node.cfg.agent_id)
+        # the lowest id holds the process's leader-block subscription, the remote inputs and
+        # the timers of all members (AgentNode.is_lead)
+        self.lead = members[0]
         first = members[0].cfg
         for node in members[1:]:
             for name in SAME_IN_A_GROUP:
@@ -102,7 +105,7 @@ class GroupDriver:
             node.driver = self
         # one subscription per remote input and process, on the first member (whose timer
         # takes them in realtime mode: netmrac.wire.waitloop.PASSIVE)
-        lead = members[0]
+        lead = self.lead
         lead.subs += [lead._subscribe(key) for key in self.y_keys + self.e_keys]
 
     # -- inputs ---------------------------------------------------------------------------
@@ -181,17 +184,27 @@ class GroupDriver:
                 node.last_progress = now
                 node._record(k, stamp, row)
             if last:
-                for node in self.members:
-                    node._check_publishers()    # an intruder gone before the watchdog looked
-                    node.finished = True
-                self.finished = True
+                self._finish()
                 return
-            bad = core.diverged()
-            if bad is not None:
-                raise diverged(agent_node(bad), k + 1, self.delta)
-            if (k + 1) % self.batch_size == 0:
-                self._listened()
+            self._next_round(k + 1)
             self._publish_y(k + 1)
+
+    def _finish(self, deadlines: bool = False) -> None:
+        for node in self.members:
+            node._check_publishers()    # an intruder gone before the watchdog looked
+            node.finished = True
+            if deadlines:
+                say(node, f"{node.get_name()}: missed {self.missed} of {self.rounds + 1} "
+                          "deadlines")
+        self.finished = True
+
+    def _next_round(self, k: int) -> None:
+        """Round k is next: fail on a diverged state; look up the listeners at a new batch."""
+        bad = self.core.diverged()
+        if bad is not None:
+            raise diverged(agent_node(bad), k, self.delta)
+        if k % self.batch_size == 0:
+            self._listened()
 
     # -- realtime -------------------------------------------------------------------------
     def start(self, t0_wall: float, tick_offset_s: float) -> None:
@@ -202,7 +215,7 @@ class GroupDriver:
         self.t0_wall = t0_wall
         phase = (time.monotonic() - t0_wall) % self.delta
         time.sleep(self.delta - phase + tick_offset_s)
-        lead = self.members[0]
+        lead = self.lead
         self.tick_timer = steady_timer(lead, self.delta, self._tick)
         for sub in lead.subs:
             setattr(sub, PASSIVE, True)
@@ -245,20 +258,12 @@ class GroupDriver:
         age = {key: now - (t0 + kk * delta) for key, (kk, _) in held.items()}
         own = now - (t0 + k * delta)
         for node, row, keys in zip(self.members, rows.tolist(), self.age_keys):
+            node.last_progress = now      # a batch goes out when whole, not at the idle flush
             node._record(k, stamp, row + [age.get(key, own) for key in keys] + [self.missed])
         if last:
-            for node in self.members:
-                node._check_publishers()
-                node.finished = True
-                say(node, f"{node.get_name()}: missed {self.missed} of {self.rounds + 1} "
-                          "deadlines")
-            self.finished = True
+            self._finish(deadlines=True)
             return
-        bad = core.diverged()
-        if bad is not None:
-            raise diverged(agent_node(bad), k + 1, self.delta)
-        if (k + 1) % self.batch_size == 0:
-            self._listened()
+        self._next_round(k + 1)
 
     # -- watchdog -------------------------------------------------------------------------
     def watch(self) -> None:
@@ -269,7 +274,7 @@ class GroupDriver:
         if time.monotonic() - self.last_progress > limit:
             k = self.core.round
             box = self.inbox.get(k, {})
-            topic = self.members[0]._topic
+            topic = self.lead._topic
             missing = list(dict.fromkeys(topic(key) for key in [*self.needed, *self.e_keys]
                                          if key not in box))
             names = ", ".join(node.get_name() for node in self.members)

@@ -161,7 +161,7 @@ class AgentNode(Node):
             heard = []
         self.subs = [self._subscribe(key) for key in heard]
         self.block_guards: dict[int, InputGuard] = {}
-        if not self.co_hosted or agent_id == min(self.co_hosted):  # one per process
+        if self.is_lead:                    # one per process
             self.input_guards[LEADER_BLOCK_KEY] = self._block_guard(self.batch_size)
             self.subs.append(self.create_subscription(JointState, LEADER_BLOCK,
                                                       self._on_leader_block, qos, raw=True))
@@ -187,9 +187,10 @@ class AgentNode(Node):
         self.missed = 0
         self.t0_wall = None
         self.match_timer = steady_timer(self, 0.02, self._check_matched)
-        self.watchdog = steady_timer(self, 0.5, self._watch)
         self.tick_timer = None
-        self.idle_timer = steady_timer(self, IDLE_FLUSH_S, self._flush_if_idle)
+        if self.is_lead:      # in a group, one node's timers serve all (one wake-up, not K)
+            self.watchdog = steady_timer(self, 0.5, self._watch)
+            self.idle_timer = steady_timer(self, IDLE_FLUSH_S, self._flush_if_idle)
 
     def _topic(self, key: Input) -> str:
         if key.sender == LEADER:
@@ -286,9 +287,10 @@ class AgentNode(Node):
     def _flush_if_idle(self):
         """Stalled (a neighbour is silent or has failed, the run is stopping): the recorder
         gets every round taken so far, so the bag shows who stopped where."""
-        if self.batch and not self.finished and \
-                time.monotonic() - self.last_progress > IDLE_FLUSH_S:
-            self._send_batch(self.next_round - 1)
+        now = time.monotonic()
+        for node in self.driver.members if self.driver is not None else [self]:
+            if node.batch and not node.finished and now - node.last_progress > IDLE_FLUSH_S:
+                node._send_batch(node.next_round - 1)
 
     def _send_batch(self, k: int) -> None:
         """Send the queued samples, the last of which is round ``k``."""
@@ -363,6 +365,11 @@ class AgentNode(Node):
             raise diverged(self.get_name(), k, self.cfg.delta)
 
     @property
+    def is_lead(self) -> bool:
+        """Alone, or the lowest id of a stepped group (netmrac.agent.group_driver)."""
+        return not self.co_hosted or self.cfg.agent_id == min(self.co_hosted)
+
+    @property
     def next_round(self) -> int:
         """The round this agent takes next (its group's, when a GroupDriver steps it)."""
         return self.core.round if self.driver is None else self.driver.core.round
@@ -372,7 +379,7 @@ class AgentNode(Node):
         """Realtime: every node counts rounds from the leader's wall-clock start, so a node
         that was late (or starved) catches up instead of running behind its neighbours."""
         if self.driver is not None:         # one timer for the group
-            if self is self.driver.members[0]:
+            if self is self.driver.lead:
                 self.driver.start(time.monotonic() - (time.time() - msg.data), TICK_OFFSET_S)
             return
         if self.tick_timer is None:
@@ -432,6 +439,7 @@ class AgentNode(Node):
         self.pub_y.publish(self.codec_y.encode(stamp, [self.core.output()]))
         sample = self.core.step(vals[REFERENCE], y_nb, y_l, e_out, advance=not last)
         self._record(k, stamp, sample.values() + ages + [self.missed] + drops)
+        self.last_progress = now          # a batch goes out when whole, not at the idle flush
         if last:
             self._check_publishers()
             self.finished = True
@@ -441,12 +449,14 @@ class AgentNode(Node):
 
     # -- watchdog and shutdown ------------------------------------------------------------------
     def _watch(self):
+        if self.driver is not None:        # the lead node watches its group
+            for node in self.driver.members:
+                if not node.finished:
+                    node._check_publishers()
+            self.driver.watch()
+            return
         if not self.finished:
             self._check_publishers()
-        if self.driver is not None:        # the group's rounds: the driver watches them
-            if self.driver.members[0] is self:
-                self.driver.watch()
-            return
         if not self.started or self.finished or self.realtime:
             return
         # before time starts (other hosts may still be starting) the start-up limit applies

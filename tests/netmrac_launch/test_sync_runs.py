@@ -25,19 +25,22 @@ CASES = [("star", 3, "gradient", "local"), ("cyclic", 4, "ht1", "laplacian"),
 def test_sync_run_equals_in_process(tmp_path, topology, m, tuner, error):
     scenario = load_scenario(write_case(tmp_path, topology, m, tuner=tuner, error=error))
     result = launch(scenario, LaunchOptions(out=tmp_path / "runs"))
+    assert_run_equals_in_process(result, scenario)
+
+
+def assert_run_equals_in_process(result, scenario):
+    """Exit 0, the recorded run equals the in-process simulation to 1e-9, and every topic
+    holds one message per round, none skipped or duplicated."""
     assert result.code == 0
     run = load_run(result.bag)
     ref = simulate(scenario)
     for name in ("y", "e", "u", "theta", "y_leader", "r"):
         np.testing.assert_allclose(getattr(run.trajectory, name), getattr(ref, name),
                                    rtol=1e-9, atol=1e-12, err_msg=name)
-    # every topic holds one message per round, none skipped or duplicated
-    rounds = scenario.timing.rounds
     topics = read_topics(result.bag)
-    expected = run_topics(scenario.m, error == "laplacian")
-    assert sorted(topics) == sorted(expected)
-    assert {t: info.message_count for t, info in topics.items()} == {t: rounds + 1
-                                                                     for t in expected}
+    expected = run_topics(scenario.m, scenario.error_form == "laplacian")
+    assert {t: info.message_count for t, info in topics.items()} == \
+        {t: scenario.timing.rounds + 1 for t in expected}
 
 
 # topology, m, tuner, error form, agents per process (the last process may hold fewer)
@@ -52,16 +55,7 @@ def test_grouped_sync_run_equals_in_process(tmp_path, topology, m, tuner, error,
     processes over DDS (y and, in the Laplacian form, e), a lone agent beside them."""
     scenario = load_scenario(write_case(tmp_path, topology, m, tuner=tuner, error=error))
     result = launch(scenario, LaunchOptions(out=tmp_path / "runs", group=group))
-    assert result.code == 0
-    run = load_run(result.bag)
-    ref = simulate(scenario)
-    for name in ("y", "e", "u", "theta", "y_leader", "r"):
-        np.testing.assert_allclose(getattr(run.trajectory, name), getattr(ref, name),
-                                   rtol=1e-9, atol=1e-12, err_msg=name)
-    topics = read_topics(result.bag)
-    expected = run_topics(scenario.m, error == "laplacian")
-    assert {t: info.message_count for t, info in topics.items()} == \
-        {t: scenario.timing.rounds + 1 for t in expected}
+    assert_run_equals_in_process(result, scenario)
     # the params tell each node how many subscriptions its topics get from grouped processes
     params = yaml.safe_load((result.run_dir / "params" / "agents.yaml").read_text())
     if m > group:

@@ -128,11 +128,36 @@ def test_recorder_killed_stops_the_run(tmp_path):
     assert len(traj.t) > 0 and np.isfinite(traj.y).all()
 
 
-def test_diverging_run_names_agent_and_time(tmp_path, capfd):
+def test_a_grouped_process_names_the_silent_neighbour_and_the_round(tmp_path):
+    """Agents 1-2 share a process (stepped as one set); agent 3, alone, is frozen (and the
+    recorder, whose own watchdog would speak first): the group fails after sync.timeout
+    naming its nodes, the round and the silent topic."""
+    import os
+    path = write_case(tmp_path, "star", 3, duration=60.0)
+    with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "3",
+                  "--group", "2") as run:
+        run.wait_for(r"progress: round [1-9]\d*/")
+        frozen = [node_pid(run.proc.pid, "--agents 3 "), node_pid(run.proc.pid, "bag.recorder")]
+        for pid in frozen:
+            os.kill(pid, signal.SIGSTOP)
+        try:
+            _, found = run.wait_for(r"error: agent_1, agent_2: round \d+: nothing heard on "
+                                    r"[^\n]*/agent_3/y[^\n]* for 3 s", timeout=60)
+        finally:
+            for pid in frozen:
+                os.kill(pid, signal.SIGCONT)
+        code = run.wait(timeout=90)
+    assert code == 1, run.text
+    line = found.group(0)
+    assert "/agent_1/y" not in line and "/agent_2/y" not in line   # in-process, never awaited
+
+
+@pytest.mark.parametrize("group", [0, 3], ids=["per-process", "one-group"])
+def test_diverging_run_names_agent_and_time(tmp_path, capfd, group):
     scenario = load_scenario(write_case(tmp_path, "star", 3, duration=3.0, gamma=3.0e4))
     with pytest.raises(Exception) as inproc:           # the in-process simulation diverges too
         simulate(scenario)
-    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", timeout=20.0))
+    result = launch(scenario, LaunchOptions(out=tmp_path / "runs", timeout=20.0, group=group))
     err = capfd.readouterr().err
     assert result.code == 1, err
     m = re.search(r"(agent_\d): diverged \(non-finite or > 1e8 state\) at t = ([0-9.e+-]+) s "
