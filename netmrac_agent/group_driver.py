@@ -16,7 +16,6 @@ import time
 from netmrac.base.errors import ConfigError
 from netmrac.wire import agent_node
 from netmrac.wire.node_tools import NodeFailure, say, steady_timer
-from netmrac.wire.waitloop import PASSIVE
 from netmrac.wire.timeline import stamp_of_round
 
 from netmrac.agent.group import GroupCore
@@ -210,6 +209,8 @@ class GroupDriver:
     def start(self, t0_wall: float, tick_offset_s: float) -> None:
         """Realtime: tick at the round boundaries t0 + k Delta (+ ``tick_offset_s``), as a node
         alone does (AgentNode._on_start); the remote inputs are taken at the ticks."""
+        from netmrac.wire.waitloop import PASSIVE     # rclpy: only in a running node
+
         if self.tick_timer is not None:
             return
         self.t0_wall = t0_wall

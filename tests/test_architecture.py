@@ -159,3 +159,17 @@ def test_the_pure_core_imports_no_ros():
                      else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
             offenders += [f"{module}: {n}" for n in names if n.split(".")[0] in ros_roots]
     assert not offenders, offenders
+
+
+def test_the_agents_core_and_the_params_files_load_no_ros():
+    """The agent's mathematics (one core, a group's core, its driver's counting helpers) and
+    the launcher's params files import without loading rclpy (a node loads it when it runs)."""
+    import subprocess
+    import sys
+    code = ("import sys; import netmrac.agent.core, netmrac.agent.group, "
+            "netmrac.agent.group_driver, netmrac.agent.params, netmrac.launch.params_files; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in "
+            "('rclpy', 'std_msgs', 'sensor_msgs')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert out.strip() == "[]", out
