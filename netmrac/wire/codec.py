@@ -56,6 +56,7 @@ class SampleCodec:
         if _values_offset(self._template, msg.position) != self._offset:
             raise RuntimeError("unexpected JointState CDR layout")   # pragma: no cover
         self._values = struct.Struct(f"<{self.n}d")
+        self._rows_template = None       # the template as uint8, for encode_rows
 
     def encode(self, stamp: int, values) -> bytes:
         """CDR bytes of the sample with ``header.stamp`` = ``stamp`` ns."""
@@ -68,13 +69,15 @@ class SampleCodec:
         """The samples of ``rows`` (n x fields) stamped ``stamps`` (n ns), built at once:
         byte for byte what :meth:`encode` makes of each row (a recorder writes batches)."""
         n, size = len(rows), len(self._template)
+        if self._rows_template is None:
+            self._rows_template = np.frombuffer(bytes(self._template), dtype=np.uint8)
         stamps = np.asarray(stamps, dtype=np.int64)
         buf = np.empty((n, size), dtype=np.uint8)
-        buf[:] = np.frombuffer(bytes(self._template), dtype=np.uint8)
-        buf[:, 4:8] = (stamps // 1_000_000_000).astype("<i4").view(np.uint8).reshape(n, 4)
-        buf[:, 8:12] = (stamps % 1_000_000_000).astype("<u4").view(np.uint8).reshape(n, 4)
-        values = np.ascontiguousarray(rows, dtype="<f8").reshape(n, self.n)
-        buf[:, self._offset:self._offset + 8 * self.n] = values.view(np.uint8)
+        buf[:] = self._rows_template
+        stamp = buf[:, 4:12].view("<u4")              # int32 sec, uint32 nanosec (>= 0)
+        np.floor_divide(stamps, 1_000_000_000, out=stamp[:, 0], casting="unsafe")
+        np.remainder(stamps, 1_000_000_000, out=stamp[:, 1], casting="unsafe")
+        buf[:, self._offset:self._offset + 8 * self.n].view("<f8")[:] = rows
         blob = buf.tobytes()
         return [blob[i:i + size] for i in range(0, n * size, size)]
 
