@@ -62,6 +62,15 @@ class LeaderModel:
         self.t = self.step_index * self.dt
         return None if record is None else np.array(record)
 
+    def outputs_every(self, rounds: int, substeps: int, *, past_last: bool = True) -> np.ndarray:
+        """y_l now and after every ``substeps`` steps: ``rounds`` values (a block of rounds).
+
+        The model ends one round past the last value, or at it with ``past_last=False`` (the
+        run's final round); the same steps as :meth:`advance` a round at a time.
+        """
+        steps = (rounds if past_last else rounds - 1) * substeps
+        return self.advance(steps, record_every=substeps)[:rounds]
+
     def stage_outputs(self, steps: int) -> np.ndarray:
         """y_l at the four RK4 stages (t, t + h/2, t + h/2, t + h) of the next ``steps`` steps.
 

@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import time
 
+import numpy as np
+
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -79,6 +81,7 @@ class LeaderNode(Node):
         self.codec_block = BatchCodec("leader", ["r", "y"])
         self.batch = batch_rounds(cfg.window)
         self.block: list[list[float]] = []     # rounds computed and not yet sent in a block
+        self.coming: list[tuple[float, float]] = []   # (r, y_l) of the next rounds, last first
         self.codec_r = SampleCodec("leader", ["r"])
         self.codec_y = SampleCodec("leader", ["y"])
         self.codec_clock = ClockCodec()
@@ -141,8 +144,13 @@ class LeaderNode(Node):
             return
         k = self.next_round
         stamp = stamp_of_round(k, self.delta_ns)
-        r = float(self.cfg.reference(k * self.cfg.delta))
-        y = self.model.output()
+        if not self.coming:          # r and y_l of the rest of this block, computed at once
+            end = batch_end(k, self.batch, self.cfg.rounds)
+            ys = self.model.outputs_every(end + 1 - k, self.cfg.substeps,
+                                          past_last=end < self.cfg.rounds)
+            rs = self.cfg.reference(np.arange(k, end + 1) * self.cfg.delta)
+            self.coming = list(zip(rs.tolist(), ys.tolist()))[::-1]
+        r, y = self.coming.pop()
         if live[0]:
             self.pub_r.publish(self.codec_r.encode(stamp, [r]))
         if live[1]:
@@ -154,8 +162,6 @@ class LeaderNode(Node):
             self.pub_block.publish(self.codec_block.encode(
                 stamp_of_round(k + 1 - len(self.block), self.delta_ns), self.block))
             self.block = []
-        if k < self.cfg.rounds:
-            self.model.advance(self.cfg.substeps)
         self.next_round += 1
         now = time.monotonic()
         if now - self.last_print > PROGRESS_EVERY:

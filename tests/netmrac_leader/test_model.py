@@ -105,3 +105,18 @@ def test_sine_response_agrees_with_solve_ivp() -> None:
                     method="DOP853", rtol=1e-12, atol=1e-12)
     y = LeaderModel(THIRD, ref, dt).advance(steps, record_every=1)
     assert_allclose(y, C @ sol.y, rtol=0, atol=1e-8)
+
+
+@pytest.mark.parametrize("kind", sorted(REFERENCES))
+def test_blocks_of_rounds_are_the_rounds_of_the_whole_run(kind: str) -> None:
+    """The leader node computes r and y_l a block at a time (outputs_every); the in-process
+    simulation the whole run at once: the same y_l at every round, to the last bit."""
+    ref, dt, substeps, rounds = REFERENCES[kind], 1e-3, 3, 100
+    whole = LeaderModel(THIRD, ref, dt).advance(rounds * substeps, record_every=substeps)
+    model, blocks, k = LeaderModel(THIRD, ref, dt), [], 0
+    while k <= rounds:
+        end = min(k + 15, rounds)                  # blocks of 16, the last one shorter
+        blocks.append(model.outputs_every(end + 1 - k, substeps, past_last=end < rounds))
+        k = end + 1
+    np.testing.assert_array_equal(np.concatenate(blocks), whole)
+    assert model.step_index == rounds * substeps    # the final round: no step past it
