@@ -66,7 +66,11 @@ def test_a_grouped_realtime_run_ticks_once_per_process(tmp_path, group):
     if group == 4:
         np.testing.assert_array_equal(own, other)       # both are of the round
     else:
-        assert np.all(other >= own - 1e-9)     # the latest heard is of this round or older
+        # a round taken on time (within Delta of its start) hears the remote agent's round or
+        # an older one; a late round may hear a newer one (the latest value is held)
+        on_time = own < scenario.timing.delta
+        assert on_time.any()
+        assert np.all(other[on_time] >= own[on_time] - 1e-9)
     for i in range(2, group + 1):       # one timer: the members of a process miss together
         np.testing.assert_array_equal(missed[i], missed[1])
     stdout = (result.run_dir / "logs" / f"agents_1-{group}.log").read_text()
