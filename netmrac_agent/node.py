@@ -36,7 +36,7 @@ from netmrac.wire.codec import HEADER_BYTES, SampleCodec, stamp_ns
 from netmrac.wire.node_tools import (SIM_TIME_REFUSED, InputGuard, NodeFailure, ParamDoc,
                                      check_ros_args, describe_parameters, matched,
                                      missing_matches, parameters_of, run_nodes, say,
-                                     steady_timer, wait_acked)
+                                     steady_timer, take_realtime_priority, wait_acked)
 from netmrac.wire.qos import coupling_qos, data_qos, latched_qos
 from netmrac.wire.timeline import delta_ns, round_of_stamp, stamp_of_round
 from netmrac.wire.waitloop import PASSIVE
@@ -511,6 +511,8 @@ def hosted_nodes(ids: list[int]) -> list[AgentNode]:
     nodes = [AgentNode(i, hosted=ids) for i in ids]
     if nodes[0].co_hosted:
         GroupDriver(nodes, START_TIMEOUT)
+    if nodes[0].realtime:
+        take_realtime_priority(nodes[0])
     return nodes
 
 

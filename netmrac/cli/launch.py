@@ -31,6 +31,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "leader,recorder or agents:1-4; use the same --domain-id everywhere")
     parser.add_argument("--discovery", choices=("localhost", "subnet"), default="localhost",
                         help="DDS discovery range (subnet: multicast on the network)")
+    parser.add_argument("--rt-priority", type=int, default=0, metavar="N",
+                        help="realtime: run the agents' ticks at SCHED_FIFO priority N (1..99; "
+                        "needs root or CAP_SYS_NICE)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -49,7 +52,8 @@ def run(args: argparse.Namespace) -> int:
     result = launch(scenario, LaunchOptions(mode=args.mode, out=Path(args.out), group=args.group,
                                             domain_id=args.domain_id, window=args.window,
                                             timeout=args.timeout, only=only,
-                                            discovery=args.discovery))
+                                            discovery=args.discovery,
+                                            rt_priority=args.rt_priority))
     LOG.debug(f"run folder {result.run_dir}, ROS_DOMAIN_ID {result.domain_id}")
     summary = run_summary(result.bag, result.wall_s)
     if summary.problem:

@@ -17,7 +17,8 @@ from pathlib import Path
 from netmrac.base.errors import ConfigError, RunError
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
-from netmrac.wire.node_tools import CREATED_LINE, FINISHED_LINE
+from netmrac.wire.node_tools import (CREATED_LINE, FINISHED_LINE, MAX_RT_PRIORITY,
+                                     RT_PRIORITY_VARIABLE)
 from netmrac.wire.timeline import delta_ns, round_of_stamp
 
 from netmrac.launch.domains import max_domain_id, reserve_domain
@@ -42,6 +43,7 @@ class LaunchOptions:
     only: tuple[str, ...] = ()       # node names this launcher starts (multi-host); () = all
     extra_env: dict = field(default_factory=dict)
     ready_timeout: float = READY_TIMEOUT   # s per start attempt of a node (then one retry)
+    rt_priority: int = 0    # realtime: SCHED_FIFO priority of the agents' ticks; 0 = normal
 
 
 @dataclass
@@ -65,6 +67,17 @@ def check_distributable(scenario) -> None:
         raise ConfigError(scenario.source, "adaptation.normalisation",
                           "is network: N = 1 + mu |eta|^2 over all agents needs every agent's "
                           "regressor, which no node has", "agent (the distributed choice)")
+
+
+def check_rt_priority(priority, mode: str) -> None:
+    """``--rt-priority``: 0 (normal scheduling), or 1..MAX_RT_PRIORITY in realtime mode."""
+    if isinstance(priority, bool) or not isinstance(priority, int) \
+            or not 0 <= priority <= MAX_RT_PRIORITY:
+        raise ConfigError("--rt-priority", "", f"is {priority!r}",
+                          f"an integer in 1..{MAX_RT_PRIORITY} (SCHED_FIFO), or 0 for normal")
+    if priority and mode != "realtime":
+        raise ConfigError("--rt-priority", "", f"is {priority} in {mode} mode: sync rounds have "
+                          "no deadlines", "--mode realtime, or leave it out")
 
 
 def agent_groups(m: int, group: int) -> list[list[int]]:
@@ -119,6 +132,7 @@ def check_options(opts: LaunchOptions, processes: int = 0) -> None:
     check_number(opts.ready_timeout, "ready_timeout", "", low=0.0, low_open=True)
     if opts.mode not in ("sync", "realtime"):
         raise ConfigError("--mode", "", f"is {opts.mode!r}", "sync | realtime")
+    check_rt_priority(opts.rt_priority, opts.mode)
     out = Path(opts.out)
     for parent in (out, *out.parents):
         if parent.exists():
@@ -240,11 +254,12 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                                     "--params-file", str(params["recorder"])], env,
                        ready_line="READY recorder", ready_timeout=opts.ready_timeout,
                        alive_line=CREATED_LINE)]
+    agent_env = env | ({RT_PRIORITY_VARIABLE: str(opts.rt_priority)} if opts.rt_priority else {})
     for ids in groups:
         name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{_id_text(ids)}"
         specs.append(ChildSpec(name, [py, "-m", "netmrac.agent.node", "--agents",
                                       _id_text(ids), "--ros-args", "--params-file",
-                                      str(params["agents"])], env,
+                                      str(params["agents"])], agent_env,
                                ready_line=f"READY {agent_node(ids[-1])}",
                                ready_timeout=opts.ready_timeout, alive_line=CREATED_LINE))
     # the leader is up once its node exists: its READY waits for every other node (and, with

@@ -166,6 +166,29 @@ def describe_parameters(node, docs: Mapping[str, ParamDoc]) -> None:
         node.set_descriptor(name, descriptor)
 
 
+RT_PRIORITY_VARIABLE = "NETMRAC_RT_PRIORITY"
+"""An agent process's real-time priority (SCHED_FIFO), set by ``launch --rt-priority``."""
+MAX_RT_PRIORITY = 99
+
+
+def take_realtime_priority(node) -> None:
+    """Realtime mode: run this (the spin loop's) thread at the SCHED_FIFO priority of
+    RT_PRIORITY_VARIABLE, so a tick preempts the other processes on its core; without the
+    right (CAP_SYS_NICE), one warning line and normal scheduling."""
+    text = os.environ.get(RT_PRIORITY_VARIABLE, "")
+    if not text:
+        return
+    try:
+        priority = int(text)
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (ValueError, OSError) as exc:
+        say(node, f"warning: {node.get_name()}: no real-time priority {text!r} "
+                  f"({getattr(exc, 'strerror', None) or exc}); the ticks run at normal priority",
+            level="warning")
+        return
+    say(node, f"{node.get_name()}: real-time priority {priority} (SCHED_FIFO)")
+
+
 def steady_timer(node, period_s: float, callback: Callable[[], None]):
     """``node.create_timer`` on the steady clock: a protocol timer (matching, watchdog,
     start-up, realtime ticks) never follows /clock, whatever ``use_sim_time`` says."""

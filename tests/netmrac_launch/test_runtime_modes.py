@@ -77,6 +77,24 @@ def test_a_grouped_realtime_run_ticks_once_per_process(tmp_path, group):
     assert all(f"agent_{i}: missed" in stdout for i in range(1, group + 1))
 
 
+def test_a_realtime_priority_reaches_the_agents_ticks(tmp_path):
+    """--rt-priority: each agent process runs its spin loop (the ticks) under SCHED_FIFO, and
+    says so; the leader and the recorder keep normal scheduling."""
+    scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.3, delta=0.01))
+    result = launch(scenario, LaunchOptions(mode="realtime", out=tmp_path / "runs", group=2,
+                                            rt_priority=7))
+    assert result.code == 0
+    logs = result.run_dir / "logs"
+    # may this machine's processes take SCHED_FIFO (root or CAP_SYS_NICE)? else one warning
+    allowed = subprocess.run([sys.executable, "-c", "import os; os.sched_setscheduler(0, "
+                              "os.SCHED_FIFO, os.sched_param(7))"]).returncode == 0
+    said = "real-time priority 7 (SCHED_FIFO)" if allowed else \
+        "no real-time priority '7' (Operation not permitted); the ticks run at normal priority"
+    assert f"agent_1: {said}" in (logs / "agents_1-2.log").read_text()
+    assert f"agent_3: {said}" in (logs / "agent_3.log").read_text()
+    assert "real-time priority" not in (logs / "leader.log").read_text()
+
+
 def test_nodes_started_by_hand_from_params_files(tmp_path):
     """What a user does without the launcher: write params files, start each node."""
     scenario = load_scenario(write_case(tmp_path, "path", 2, duration=0.05))

@@ -161,6 +161,19 @@ def test_domain_id_232_is_refused_before_anything_starts(tmp_path):
     assert not (tmp_path / "runs").exists()
 
 
+@pytest.mark.parametrize("priority, mode, problem", [
+    (10, "sync", "sync rounds have no deadlines"), (100, "realtime", "1..99"),
+    (-1, "realtime", "1..99"), (True, "realtime", "1..99"), (2.5, "realtime", "1..99")])
+def test_a_real_time_priority_is_an_integer_of_realtime_runs(tmp_path, priority, mode,
+                                                              problem):
+    from netmrac.launch.run import LaunchOptions, check_options
+
+    with pytest.raises(ConfigError, match=r"--rt-priority.*" + problem.replace(".", r"\.")):
+        check_options(LaunchOptions(out=tmp_path / "runs", mode=mode, rt_priority=priority))
+    check_options(LaunchOptions(out=tmp_path / "runs", mode="realtime", rt_priority=99))
+    assert not (tmp_path / "runs").exists()
+
+
 def test_first_stopped_names_the_lowest_last_round():
     from netmrac.launch.run import first_stopped
 
