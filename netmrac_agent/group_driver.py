@@ -1,13 +1,13 @@
-"""The rounds of a sync process that hosts several agents, taken as one set (GroupCore).
+"""The rounds of a process that hosts several agents, taken as one set (GroupCore).
 
 ``netmrac agent --agents 1-13`` runs one node per agent (names, parameters, topics and input
-guards stay per agent), but in sync mode their rounds are taken here: the group's own
-coupling stays in memory (:class:`~netmrac.agent.group.GroupCore`), and only what crosses the
-group's border goes over DDS: y_i to listeners in other processes (and to live tools), e_i to
-in-neighbours in other processes (Laplacian form), r and y_l in the leader's blocks (one
-subscription per process). Every member still sends its state batches to the recorder, so
-the bag is the same. Realtime mode and impaired links keep one core per node (the links of
-netmrac.agent.impairments are per agent and per input).
+guards stay per agent), but their rounds are taken here, in sync and in realtime mode: the
+group's own coupling stays in memory (:class:`~netmrac.agent.group.GroupCore`), and only
+what crosses the group's border goes over DDS: y_i to listeners in other processes (and to
+live tools), e_i to in-neighbours in other processes (Laplacian form), r and y_l in the
+leader's blocks -- one subscription per remote input and process. Every member still sends
+its state batches to the recorder, so the bag is the same. Runs with impaired links keep
+one core per node (the links of netmrac.agent.impairments are per agent and per input).
 """
 from __future__ import annotations
 
@@ -114,7 +114,7 @@ class GroupDriver:
             self.latest[key] = (k, value)
             return
         if k < self.core.round:
-            return           # a duplicate of a round already taken (several members hear j)
+            return           # a duplicate of a round already taken (cannot happen with DDS)
         self._send_y0()
         self.inbox.setdefault(k, {})[key] = value
         self._advance()

@@ -1,7 +1,8 @@
 """``agent_<i>``: one follower as a ROS 2 node (a thin shell around :class:`AgentCore`).
 
 Start by hand: ``python -m netmrac.agent.node --agents 3 --ros-args --params-file FILE``
-(``--agents 1-10`` runs ten agent nodes in one process on a single-threaded executor).
+(``--agents 1-10`` runs ten agent nodes in one process, whose rounds one
+netmrac.agent.group_driver.GroupDriver takes as one set).
 
 Sync mode: round k is taken when r(t_k), y_l(t_k) (first layer; both arrive ahead of time in
 the leader's blocks) and every in-neighbour's y_j(t_k) have arrived (plus the out-neighbours'
@@ -104,9 +105,10 @@ class AgentNode(Node):
         cfg = agent_config(params, f"ros-params of {self.get_name()}", node_id=agent_id)
         describe_parameters(self, PARAMETERS)
         self.cfg, self.core = cfg, AgentCore(cfg)
-        # co-hosted agents (netmrac.agent.group_driver): a sync process of several agents
-        # steps them as one set, so what they send each other never crosses the network
-        self.co_hosted = frozenset(hosted) if grouped_stepping(cfg.mode, cfg.impairments, len(hosted)) else frozenset()
+        # co-hosted agents (netmrac.agent.group_driver): a process of several agents steps
+        # them as one set, so what they send each other never crosses the network
+        grouped = grouped_stepping(cfg.mode, cfg.impairments, len(hosted))
+        self.co_hosted = frozenset(hosted) if grouped else frozenset()
         self.driver = None                 # the GroupDriver that takes this agent's rounds
         # the inputs, once (a round looks them up): r, y_l (first layer) and every
         # in-neighbour's y in the state sample's order; e_k of every agent k that listens to

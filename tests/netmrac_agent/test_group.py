@@ -111,3 +111,20 @@ def test_reader_counts_are_checked(scenario_file, value, fix):
     params["sync.y_readers"] = value
     with pytest.raises(ConfigError, match=r"sync\.y_readers.*" + fix):
         agent_config(params)
+
+
+def test_agents_of_one_process_must_share_their_timeline_and_controller(scenario_file):
+    """A hand-written params file whose agents of one process differ in a shared field is
+    refused in one line naming the node and the parameter (before any stepping)."""
+    from types import SimpleNamespace
+
+    from netmrac.agent.group_driver import GroupDriver
+    from netmrac.base.errors import ConfigError
+    s = load_scenario(scenario_file("default", graph="star_5.yaml"))
+    params = [agent_parameters(s, i) for i in (1, 2)]
+    params[1]["sync.timeout"] = 3.0
+    nodes = [SimpleNamespace(cfg=agent_config(p), get_name=lambda i=i: f"agent_{i}")
+             for i, p in zip((1, 2), params)]
+    with pytest.raises(ConfigError, match=r"ros-params of agent_2: sync\.timeout: differs from "
+                                          r"agent_1's.*the same value for every agent"):
+        GroupDriver(nodes, 60.0)
