@@ -130,14 +130,16 @@ def test_recorder_killed_stops_the_run(tmp_path):
 
 def test_a_grouped_process_names_the_silent_neighbour_and_the_round(tmp_path):
     """Agents 1-2 share a process (stepped as one set); agent 3, alone, is frozen (and the
-    recorder, whose own watchdog would speak first): the group fails after sync.timeout
-    naming its nodes, the round and the silent topic."""
+    recorder and the leader, whose own watchdogs could speak first): the group fails after
+    sync.timeout naming its nodes, the round and the silent topic."""
     import os
     path = write_case(tmp_path, "star", 3, duration=60.0)
     with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "3",
                   "--group", "2") as run:
         run.wait_for(r"progress: round [1-9]\d*/")
-        frozen = [node_pid(run.proc.pid, "--agents 3 "), node_pid(run.proc.pid, "bag.recorder")]
+        # the recorder's and the leader's watchdogs would speak first on a loaded machine
+        frozen = [node_pid(run.proc.pid, "--agents 3 "), node_pid(run.proc.pid, "bag.recorder"),
+                  node_pid(run.proc.pid, "netmrac.leader.node")]
         for pid in frozen:
             os.kill(pid, signal.SIGSTOP)
         try:
