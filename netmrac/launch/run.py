@@ -17,7 +17,7 @@ from pathlib import Path
 from netmrac.base.errors import ConfigError, RunError
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
-from netmrac.wire.node_tools import (CREATED_LINE, FINISHED_LINE, MAX_RT_PRIORITY,
+from netmrac.wire.node_tools import (CREATED_LINE, EXIT_GRACE, FINISHED_LINE, MAX_RT_PRIORITY,
                                      RT_PRIORITY_VARIABLE)
 from netmrac.wire.timeline import delta_ns, round_of_stamp
 
@@ -417,6 +417,33 @@ def _selected(process: str, only: tuple[str, ...]) -> bool:
 
 
 RECORDER_GRACE = 5.0     # s the recorder may take to write the last samples after the nodes end
+TEARDOWN_LIMIT = EXIT_GRACE + 5.0
+"""s a node process may take to exit after it printed FINISHED_LINE (everything delivered);
+past that it hangs in rclpy's teardown and is stopped, on every host (its own exit guard, a
+Python timer, cannot run while a teardown spins in C holding the GIL)."""
+
+
+def _finished(sup: Supervisor, name: str) -> bool:
+    """``name`` printed FINISHED_LINE: it delivered everything, only its teardown remains."""
+    return any(ln.startswith(FINISHED_LINE) for ln in sup.output(name))
+
+
+def _stop_hung_in_teardown(sup: Supervisor, finished_at: dict[str, float]) -> None:
+    """Stop every child that finished more than TEARDOWN_LIMIT s ago and still runs.
+
+    A node that hangs in rclpy's teardown has done its work; without this, a launcher that
+    hosts no leader (``--only agents:...`` on another host) would wait for it for ever.
+    """
+    now = time.monotonic()
+    for name in sup.running():
+        if name not in finished_at and _finished(sup, name):
+            finished_at[name] = now
+    hung = [n for n in sup.running() if now - finished_at.get(n, now) > TEARDOWN_LIMIT]
+    if hung:
+        sup.stop_some(hung)
+        for name in hung:
+            print(f"netmrac: {name} had finished but hung in rclpy teardown; stopped it",
+                  flush=True)
 
 
 def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
@@ -433,9 +460,11 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         return 1, [(str(exc), None)]
     grace_end = None
+    finished_at: dict[str, float] = {}      # when each running child printed FINISHED_LINE
     while True:
         if sup.stop_requested:
             return 130, []
+        _stop_hung_in_teardown(sup, finished_at)
         failed = sup.failed()
         if failed:
             name, code = failed[0]
@@ -457,8 +486,7 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
                       flush=True)
                 # a node that delivered everything and then hung in rclpy's teardown (seen
                 # rarely: spinning inside Node.destroy_node) has done its work
-                done = {n for n in running
-                        if any(ln.startswith(FINISHED_LINE) for ln in sup.output(n))}
+                done = {n for n in running if _finished(sup, n)}
                 codes = sup.stop()
                 for n in sorted(done):
                     if codes.get(n) not in (0, 130, -2):

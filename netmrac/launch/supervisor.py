@@ -547,6 +547,17 @@ class Supervisor:
         return {name: child.proc.returncode for name, child in self._children.items()
                 if child.proc.returncode is not None}
 
+    def stop_some(self, names: Collection[str],
+                  grace: tuple[float, float] = DEFAULT_GRACE) -> dict[str, int]:
+        """Stop only ``names`` (the same SIGINT, SIGTERM, SIGKILL escalation as :meth:`stop`);
+        the others run on. Returns name -> exit code of each stopped child."""
+        unknown = [n for n in names if n not in self._children]
+        if unknown:
+            raise ValueError(f"stop_some() names unknown children: {unknown}")
+        children = [self._children[n] for n in dict.fromkeys(names)]
+        self._stop_group(children, grace)
+        return {c.name: c.proc.returncode for c in children}
+
     def _stop_group(self, children: list[_Child], grace: tuple[float, float]) -> None:
         for child in children:
             child.stop_requested = True

@@ -12,6 +12,7 @@ import signal
 import subprocess
 import sys
 import textwrap
+import threading
 import time
 from pathlib import Path
 
@@ -309,3 +310,53 @@ def test_cleanup_shm_removes_only_new_unused_fastdds_files(tmp_path: Path) -> No
     assert sorted(os.listdir(shm)) == ["fastrtps_mapped", "fastrtps_old", "fastrtps_open_fd",
                                        "other_file"]
     assert cleanup_shm(before, shm_dir=shm) == ["fastrtps_mapped", "fastrtps_open_fd"]
+
+
+def test_stop_some_stops_only_the_named_children(sup: Supervisor) -> None:
+    sup.start("agent_1", py(READY_THEN_HANG), ready_line="READY")
+    sup.start("agent_2", py(IGNORE_INT_TERM), ready_line="READY")   # needs SIGKILL
+    codes = sup.stop_some(["agent_2"], grace=(0.5, 0.5))
+    assert codes == {"agent_2": -signal.SIGKILL}
+    assert sup.running() == ["agent_1"]
+    assert sup.failed() == []              # stopped by us, not a failure
+    with pytest.raises(ValueError, match="unknown"):
+        sup.stop_some(["agent_9"])
+
+
+def test_a_launcher_without_the_leader_stops_a_node_hung_after_finishing(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture) -> None:
+    # ``--only agents:...`` on another host: no leader here whose end would start a grace
+    # period; a node that printed FINISHED_LINE and then hangs (its teardown spinning in C
+    # with the GIL held: SIGINT and SIGTERM go unanswered) is stopped, and the run is complete
+    from netmrac.launch import run
+    from netmrac.wire.node_tools import FINISHED_LINE
+
+    monkeypatch.setattr(run, "TEARDOWN_LIMIT", 1.0)
+    done = f"print('READY', flush=True)\nprint('{FINISHED_LINE} agent_1', flush=True)\n"
+    hung = (f"import signal, time\nsignal.pthread_sigmask(signal.SIG_BLOCK, "
+            f"{{signal.SIGINT, signal.SIGTERM}})\nprint('READY', flush=True)\n"
+            f"time.sleep(0.5)\nprint('{FINISHED_LINE} agent_2', flush=True)\n" + HANG)
+    slow = "print('READY', flush=True)\nimport time; time.sleep(3)\n" + HANG  # never finishes
+    with Supervisor(tmp_path / "logs", out=io.StringIO()) as sup:
+        specs = [ChildSpec("agent_1", py(done), ready_line="READY"),
+                 ChildSpec("agent_2", py(hung), ready_line="READY")]
+        result: list = []
+        worker = threading.Thread(target=lambda: result.append(run._supervise(sup, specs)),
+                                  daemon=True)
+        worker.start()
+        worker.join(timeout=30)              # without the rule it would wait for ever
+        assert result == [(0, [])], "the launcher did not stop the hung node within 30 s"
+        assert sup.returncode("agent_2") == -signal.SIGKILL
+        out = capsys.readouterr().out
+        assert "netmrac: agent_2 had finished but hung in rclpy teardown; stopped it" in out
+        assert "agent_1 had finished" not in out
+    # a node that has not finished is never stopped by this rule, however long it runs
+    with Supervisor(tmp_path / "logs2", out=io.StringIO()) as sup:
+        sup.start_many([ChildSpec("agent_3", py(slow), ready_line="READY")])
+        finished_at: dict = {}
+        deadline = time.monotonic() + 2.5
+        while time.monotonic() < deadline:
+            run._stop_hung_in_teardown(sup, finished_at)
+            time.sleep(0.1)
+        assert sup.running() == ["agent_3"] and finished_at == {}
+        sup.stop(grace=(0.5, 0.5))
