@@ -5,7 +5,9 @@ Builds one real ``AgentNode`` (agent 5 of the m = 13 star, Delta = dt = 1 ms, in
 ROS domain, nothing subscribed) and feeds it round after round the bytes its subscriptions
 would take: the leader's blocks and the two neighbours' y samples. Prints the CPU time, per round:
 
-* ``core.step`` alone (the mathematics: Eqs. 13-22 and one RK4 step) and its RK4 part;
+* ``core.step`` alone (the mathematics: Eqs. 13-22 and one RK4 step) and its RK4 part, hot
+  and cold (each call after a sweep over 32 MB, as when other processes ran on the core
+  between two rounds: in a run with a process per agent every round starts cold);
 * the same round of all 13 agents as one set (``GroupCore.step``: a process of ``--group 13``);
 * the node's whole path (guards, inbox, the step, y publish, batches to the recorder) and the
   same path with the step stubbed out;
@@ -51,6 +53,20 @@ def per_call_us(fn, n: int) -> float:
     return (time.process_time() - t0) / n * 1e6
 
 
+def cold_per_call_us(fn, n: int, sweep_mb: int = 32) -> float:
+    """CPU time of one call of ``fn`` made after a sweep over ``sweep_mb`` MB (caches cold);
+    the sweep itself is not counted."""
+    memory = np.ones(sweep_mb * (1 << 20) // 8)
+    lines = memory[::8]                  # one float per 64-byte cache line
+    total = 0
+    for _ in range(n):
+        lines += 1.0
+        t0 = time.thread_time_ns()
+        fn()
+        total += time.thread_time_ns() - t0
+    return total / n / 1e3
+
+
 def main() -> int:
     parser = ArgumentParser(prog="bench_node_path.py", description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=4000)
@@ -78,6 +94,7 @@ def main() -> int:
                   f"{core.set.nq} states, {n} rounds")
             step_us = per_call_us(lambda: core.step(0.5, y_nb, 0.3, {}), n)
             rk4_us = per_call_us(core.set.stepper(scenario.timing.dt).step, n)
+            cold_step_us = cold_per_call_us(lambda: core.step(0.5, y_nb, 0.3, {}), n // 4)
             # the same round for all 13 agents of one process (--group 13, GroupDriver)
             group = GroupCore([agent_config(agent_parameters(scenario, i))
                                for i in scenario.graph.agent_ids])
@@ -145,6 +162,7 @@ def main() -> int:
         finally:
             rclpy.shutdown()
     rows = [("core.step (the mathematics)", step_us), ("  of which one RK4 step", rk4_us),
+            ("core.step with cold caches (after a 32 MB sweep)", cold_step_us),
             ("GroupCore.step, all 13 agents of a process", group_us),
             ("  per agent", group_us / 13),
             ("node path per round, with the step", path_us),
@@ -152,7 +170,7 @@ def main() -> int:
             (f"one wake-up, {len(subs)} subscriptions + {len(timers)} timers", wait_plain),
             (f"  the same + {len(services)} parameter services", wait_services)]
     for label, us in rows:
-        print(f"{label:48s} {us:8.1f} us")
+        print(f"{label:50s} {us:8.1f} us")
     assert np.isfinite([us for _, us in rows]).all()
     return 0
 

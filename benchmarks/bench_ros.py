@@ -9,7 +9,8 @@ per round (``/proc/net/snmp`` OutDatagrams, the same difference; the count is sy
 other programs on the machine add noise), and the per-process / grouped rate ratio at m = 13.
 With ``--long`` also the wall time of an m = 13, T = 50 s, Delta = 1 ms run, launch to printed
 norms; with ``--realtime`` the capacity table (missed share, p50/p99 age of neighbour data) for
-m = 5 and 13, a process per agent and grouped, at Delta = 10, 5, 2 and 1 ms.
+m = 5 and 13, a process per agent and grouped, at Delta = 10, 5, 2 and 1 ms (``--rt-priority N``:
+the agents under SCHED_FIFO, as ``launch --rt-priority``).
 """
 from __future__ import annotations
 
@@ -71,13 +72,15 @@ def rounds_per_second(bag: Path, rounds: int) -> float:
     return rounds / max(span * 1e-9, 1e-9)
 
 
-def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool = True) -> dict:
+def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool = True,
+               rt_priority: int = 0) -> dict:
     """One launch: exit code, wall (launch to printed norms), children CPU and datagrams."""
     cpu0, (in0, out0) = children_cpu(), udp_datagrams()
     t0 = time.perf_counter()
     sink = io.StringIO()
     with contextlib.redirect_stdout(sink) if quiet else contextlib.nullcontext():
-        result = launch(with_texts(s), LaunchOptions(mode=mode, out=out, group=group))
+        result = launch(with_texts(s), LaunchOptions(mode=mode, out=out, group=group,
+                                                     rt_priority=rt_priority))
     wall = time.perf_counter() - t0
     in1, out1 = udp_datagrams()
     row = {"code": result.code, "wall": wall, "cpu": children_cpu() - cpu0,
@@ -102,7 +105,7 @@ def sync_case(label: str, m: int, group: int, rounds: tuple[int, int], out: Path
 
 
 def realtime_case(m: int, group: int, delta: float, duration: float, out: Path,
-                  warmup: float = 1.0) -> dict:
+                  warmup: float = 1.0, rt_priority: int = 0) -> dict:
     """One real-time launch; missed share and ages over the rounds after ``warmup`` s.
 
     The first rounds hold start-up transients (the last node to start catches up on rounds
@@ -110,9 +113,10 @@ def realtime_case(m: int, group: int, delta: float, duration: float, out: Path,
     m = 13 varied from 7 % to 64 % missed between repeats).
     """
     s = scenario(m, duration + warmup, delta)
-    row = one_launch(s, out, group=group, mode="realtime")
+    row = one_launch(s, out, group=group, mode="realtime", rt_priority=rt_priority)
     row.update(label=f"m={m} {'--group ' + str(group) if group else 'per process'} "
-               f"Delta={delta * 1e3:g} ms", m=m, group=group, delta=delta)
+               f"Delta={delta * 1e3:g} ms" + (f" rt {rt_priority}" if rt_priority else ""),
+               m=m, group=group, delta=delta)
     if row["code"] == 0:
         traj = load_run(row["bag"]).trajectory
         k0 = min(int(round(warmup / delta)), len(traj.t) - 2)
@@ -160,6 +164,8 @@ def main() -> int:
     parser.add_argument("--realtime-cases", default="",
                         help="only these real-time cases, e.g. 13p@5,13g@2 (m, p: a process "
                              "per agent or g: grouped, @ Delta in ms); default: the whole table")
+    parser.add_argument("--rt-priority", type=int, default=0,
+                        help="real-time cases: launch --rt-priority N (SCHED_FIFO agents)")
     parser.add_argument("--skip-sync", action="store_true", help="only --long / --realtime")
     parser.add_argument("--cases", default="5p,13p,13g,100g",
                         help="sync cases: 5p, 13p (a process per agent), 13g (--group 13), "
@@ -199,7 +205,7 @@ def main() -> int:
                   f"{'age p50':>9s} {'age p99':>9s}", flush=True)
             for m, group, delta in realtime_cases(args.realtime_cases):
                 row = realtime_case(m, group, delta, args.realtime_duration, out,
-                                    args.realtime_warmup)
+                                    args.realtime_warmup, args.rt_priority)
                 if row["code"] != 0:
                     print(f"{row['label']:34s} {row['code']:4d}", flush=True)
                     continue
