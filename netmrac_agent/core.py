@@ -12,6 +12,7 @@ import numpy as np
 
 from netmrac.agent.coupling import neighbour_reference, out_neighbour_term
 from netmrac.agent.dynamics import ControllerParams, FollowerParams, FollowerSet
+from netmrac.model.defaults import DIVERGENCE_BOUND
 
 
 def controller_params(scenario) -> ControllerParams:
@@ -121,4 +122,4 @@ class AgentCore:
 
     def finite(self) -> bool:
         """False once the state has left the finite range (a diverging run)."""
-        return bool(np.abs(self.q).max() < 1e8)
+        return bool(np.abs(self.q).max() < DIVERGENCE_BOUND)

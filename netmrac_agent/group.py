@@ -16,8 +16,8 @@ import numpy as np
 from netmrac.agent.core import sample_names
 from netmrac.agent.coupling import neighbour_reference, out_neighbour_term
 from netmrac.agent.dynamics import FollowerSet
+from netmrac.model.defaults import DIVERGENCE_BOUND
 
-DIVERGENCE_BOUND = 1e8   # |state| beyond this (or NaN/inf) is a diverged run (as AgentCore)
 
 
 class GroupCore:

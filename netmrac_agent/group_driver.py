@@ -19,6 +19,7 @@ from netmrac.wire.node_tools import NodeFailure, say, steady_timer
 from netmrac.wire.timeline import stamp_of_round
 
 from netmrac.agent.group import GroupCore
+from netmrac.model.defaults import DIVERGENCE_BOUND
 from netmrac.model.impairments import LEADER_OUTPUT, REFERENCE, Input
 
 SAME_IN_A_GROUP = ("m", "mode", "ctrl", "dt", "delta", "rounds", "window", "timeout",
@@ -53,8 +54,8 @@ def leader_block_readers(groups: list[list[int]], mode: str, impairments) -> int
 
 def diverged(name: str, k: int, delta: float) -> NodeFailure:
     """The one-line failure of an agent whose state left the finite range at round k."""
-    return NodeFailure(f"{name}: diverged (non-finite or > 1e8 state) at t = {k * delta:.4g} s "
-                       f"(round {k}); lower tuner.gamma or timing.dt")
+    return NodeFailure(f"{name}: diverged (non-finite or > {DIVERGENCE_BOUND:g} state) at "
+                       f"t = {k * delta:.4g} s (round {k}); lower tuner.gamma or timing.dt")
 
 
 class GroupDriver:

@@ -20,3 +20,4 @@ DEFAULT_WINDOW = 64       # rounds the leader may run ahead of the recorder (syn
 DEFAULT_TIMEOUT = 10.0    # s a sync node waits for a neighbour before failing the run
 MAX_WINDOW = 4096         # rounds: the QoS depth 4 * window + 16 stays far inside Fast DDS's limits
 MAX_TIMEOUT = 86400.0     # s (a day): a longer wait is a mistake, not a setting
+DIVERGENCE_BOUND = 1e8    # |state| beyond this (or NaN/inf) ends a run as diverged (nodes, simulator)

@@ -30,7 +30,8 @@ from netmrac.agent.impairments import NetworkLinks, scenario_links
 from netmrac.base.errors import RunError
 
 from netmrac.sim.continuous import ContinuousCoupling, leader_stages
-from netmrac.sim.network import DIVERGENCE_BOUND, _diverged, leader_outputs, trajectory_from_states
+from netmrac.model.defaults import DIVERGENCE_BOUND
+from netmrac.sim.network import _diverged, leader_outputs, trajectory_from_states
 from netmrac.sim.trajectory import Trajectory
 
 MAX_GROUP_BYTES = 2**29   # recorded states per group (rounds x state size x 8 bytes)

@@ -25,11 +25,11 @@ from netmrac.agent.impairments import NetworkLinks
 from netmrac.base.errors import RunError
 from netmrac.leader.model import LeaderModel
 
+from netmrac.model.defaults import DIVERGENCE_BOUND
 from netmrac.model.metadata import run_metadata
 from netmrac.sim.continuous import ContinuousCoupling, leader_stages
 from netmrac.sim.trajectory import Trajectory
 
-DIVERGENCE_BOUND = 1e8   # |state| beyond this (or NaN/inf) ends the run as diverged
 CONSTANT_BLOCK = 4096   # rounds whose input-only constants are made at once
 CHECK_EVERY = 50         # rounds between divergence checks (a diverged state stays non-finite)
 
