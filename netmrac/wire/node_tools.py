@@ -47,8 +47,19 @@ def end_reason() -> str | None:
     return _ENDING.get("reason")
 
 
+_SPINNING: dict[str, bool] = {"now": False}
+"""True while :func:`run_nodes` serves its nodes (the spin loop, then the final flush)."""
+
+
 def _on_sighup(signum: int, frame: object) -> None:
-    """SIGHUP (the launcher's parent-death signal, or a hang-up) stops the process like SIGINT."""
+    """SIGHUP (the launcher's parent-death signal, or a hang-up) stops the process like SIGINT.
+
+    While the nodes are served it stops them the way rclpy's own SIGINT handler does: the
+    context shuts down and the spin loop ends at its next look (ExternalShutdownException).
+    An exception raised here would land between any two statements -- in the middle of a
+    bag write, say, leaving a record half written in a bag that is then closed as whole.
+    Before that (start-up, which may hang in DDS) it raises KeyboardInterrupt at once.
+    """
     launcher = os.environ.get(LAUNCHER_PID_VARIABLE, "")
     # the death signal comes as the launcher's forking thread exits, which may be a moment
     # before the whole launcher is gone and this process is re-parented: wait for it briefly
@@ -57,7 +68,10 @@ def _on_sighup(signum: int, frame: object) -> None:
         time.sleep(0.01)
     gone = launcher.isdigit() and os.getppid() != int(launcher)
     _ENDING.setdefault("signal", "launcher died (parent-death signal)" if gone else "got SIGHUP")
-    raise KeyboardInterrupt
+    if not _SPINNING["now"]:
+        raise KeyboardInterrupt
+    import rclpy
+    rclpy.try_shutdown()
 
 
 def watch_launcher() -> None:
@@ -403,8 +417,13 @@ def _untyped_parameter(argv) -> str | None:
 
 
 def spin_until(executor, done: Callable[[], bool], timeout_sec: float = 0.1) -> None:
-    """Spin ``executor`` until ``done()``."""
+    """Spin ``executor`` until ``done()`` (ExternalShutdownException once its context is shut
+    down, e.g. by SIGHUP: see :func:`_on_sighup`)."""
+    from rclpy.executors import ExternalShutdownException
+
     while not done():
+        if not executor.context.ok():
+            raise ExternalShutdownException()
         executor.spin_once(timeout_sec=timeout_sec)
 
 
@@ -451,6 +470,7 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         nodes = _build_nodes(make_nodes, args)
         say(nodes[0], f"{CREATED_LINE} {', '.join(n.get_name() for n in nodes)}")
         finished = lambda: all(n.finished for n in nodes)  # noqa: E731
+        _SPINNING["now"] = True       # SIGHUP now stops the loop at a safe point
         if os.environ.get("NETMRAC_EXECUTOR") == "single":
             executor = SingleThreadedExecutor()
             for node in nodes:
@@ -482,6 +502,7 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         code = 130
     finally:
         signal.signal(signal.SIGHUP, signal.SIG_IGN)   # the teardown below is not interrupted
+        _SPINNING["now"] = False
         # a hung teardown must not keep a finished node alive: exit after EXIT_GRACE s anyway
         guard = threading.Timer(EXIT_GRACE, lambda: os._exit(code))
         guard.daemon = True

@@ -13,6 +13,7 @@ import pytest
 from fault_helpers import Launcher, node_pid, write_case
 
 from netmrac.analysis.bag_trajectory import load_run
+from netmrac.model.defaults import DIVERGENCE_BOUND
 from netmrac.model.scenario import load_scenario
 from netmrac.launch.run import LaunchOptions, launch
 from netmrac.sim.network import simulate
@@ -162,7 +163,8 @@ def test_diverging_run_names_agent_and_time(tmp_path, capfd, group):
     result = launch(scenario, LaunchOptions(out=tmp_path / "runs", timeout=20.0, group=group))
     err = capfd.readouterr().err
     assert result.code == 1, err
-    m = re.search(r"(agent_\d): diverged \(non-finite or > 1e8 state\) at t = ([0-9.e+-]+) s "
+    m = re.search(r"(agent_\d): diverged \(non-finite or > " + re.escape(f"{DIVERGENCE_BOUND:g}")
+                  + r" state\) at t = ([0-9.e+-]+) s "
                   r"\(round (\d+)\)", err)
     assert m, err
     t_fail, k_fail = float(m.group(2)), int(m.group(3))
