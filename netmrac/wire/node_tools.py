@@ -51,15 +51,32 @@ _SPINNING: dict[str, bool] = {"now": False}
 """True while :func:`run_nodes` serves its nodes (the spin loop, then the final flush)."""
 
 
-def _on_sighup(signum: int, frame: object) -> None:
-    """SIGHUP (the launcher's parent-death signal, or a hang-up) stops the process like SIGINT.
+def _on_stop_signal(signum: int, frame: object) -> None:
+    """SIGINT, SIGTERM (and SIGHUP, :func:`_on_sighup`) stop the process at a safe point.
 
-    While the nodes are served it stops them the way rclpy's own SIGINT handler does: the
-    context shuts down and the spin loop ends at its next look (ExternalShutdownException).
-    An exception raised here would land between any two statements -- in the middle of a
-    bag write, say, leaving a record half written in a bag that is then closed as whole.
-    Before that (start-up, which may hang in DDS) it raises KeyboardInterrupt at once.
+    While the nodes are served the rclpy context is shut down, and the spin loop ends at its
+    next look (ExternalShutdownException; the process then flushes and exits 130). Python's
+    default -- which rclpy keeps -- raises KeyboardInterrupt between any two statements: in
+    the middle of a bag write, say, leaving a record half written in a bag that is then
+    closed as whole. Before that (start-up, which may hang in DDS) KeyboardInterrupt is raised
+    at once; in the teardown the stop signals are ignored (the recorder closes its bag).
     """
+    if not _SPINNING["now"]:
+        raise KeyboardInterrupt
+    import rclpy
+    rclpy.try_shutdown()
+
+
+def install_stop_handlers() -> None:
+    """:func:`_on_stop_signal` for SIGINT and SIGTERM (after ``rclpy.init``, replacing the
+    handlers it installs: they let Python raise KeyboardInterrupt anywhere)."""
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, _on_stop_signal)
+
+
+def _on_sighup(signum: int, frame: object) -> None:
+    """SIGHUP (the launcher's parent-death signal, or a hang-up) stops the process like SIGINT
+    (:func:`_on_stop_signal`), naming why in the run's ending."""
     launcher = os.environ.get(LAUNCHER_PID_VARIABLE, "")
     # the death signal comes as the launcher's forking thread exits, which may be a moment
     # before the whole launcher is gone and this process is re-parented: wait for it briefly
@@ -68,10 +85,7 @@ def _on_sighup(signum: int, frame: object) -> None:
         time.sleep(0.01)
     gone = launcher.isdigit() and os.getppid() != int(launcher)
     _ENDING.setdefault("signal", "launcher died (parent-death signal)" if gone else "got SIGHUP")
-    if not _SPINNING["now"]:
-        raise KeyboardInterrupt
-    import rclpy
-    rclpy.try_shutdown()
+    _on_stop_signal(signum, frame)
 
 
 def watch_launcher() -> None:
@@ -465,6 +479,7 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         sys.exit(exc.exit_code)
     rclpy.init(args=_quiet_console_logs(args))
     try:
+        install_stop_handlers()       # SIGINT / SIGTERM stop the nodes at a safe point
         watch_launcher()              # SIGHUP / the launcher's death end the process cleanly
         hang_if_requested(names)      # test hook (HANG_VARIABLE); no-op otherwise
         nodes = _build_nodes(make_nodes, args)
@@ -501,7 +516,8 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         _ENDING.setdefault("reason", _ENDING.get("signal", "stopped by SIGINT or SIGTERM"))
         code = 130
     finally:
-        signal.signal(signal.SIGHUP, signal.SIG_IGN)   # the teardown below is not interrupted
+        for sig in (signal.SIGHUP, signal.SIGINT, signal.SIGTERM):   # the teardown below
+            signal.signal(sig, signal.SIG_IGN)                        # is not interrupted
         _SPINNING["now"] = False
         # a hung teardown must not keep a finished node alive: exit after EXIT_GRACE s anyway
         guard = threading.Timer(EXIT_GRACE, lambda: os._exit(code))

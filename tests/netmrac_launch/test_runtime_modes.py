@@ -71,8 +71,9 @@ def test_a_grouped_realtime_run_ticks_once_per_process(tmp_path, group):
         on_time = own < scenario.timing.delta
         assert on_time.any()
         assert np.all(other[on_time] >= own[on_time] - 1e-9)
+    assert missed.shape == (scenario.timing.rounds + 1, 4)       # rounds x agents
     for i in range(2, group + 1):       # one timer: the members of a process miss together
-        np.testing.assert_array_equal(missed[i], missed[1])
+        np.testing.assert_array_equal(missed[:, i - 1], missed[:, 0])
     stdout = (result.run_dir / "logs" / f"agents_1-{group}.log").read_text()
     assert all(f"agent_{i}: missed" in stdout for i in range(1, group + 1))
 
