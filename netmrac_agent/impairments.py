@@ -29,6 +29,7 @@ from typing import Iterable
 import numpy as np
 
 from netmrac.graph.graph import LEADER
+from netmrac.model.defaults import MAX_ROUNDS
 from netmrac.model.impairments import (CHANNELS, Impairments, Input, LinkImpairment, Sender,
                                       link_name)
 
@@ -145,7 +146,10 @@ def agent_links(imp: Impairments, agent_id: int, *, in_neighbours: Iterable[int]
 def _make_link(imp: Impairments, receiver: int, sender: Sender, channel: str,
                delta: float) -> Link:
     start = imp.silent_from(receiver, sender)
-    silent_round = None if start is None else math.ceil(start / delta - 1e-9)
+    # a silence that starts after the longest possible run (MAX_ROUNDS) never starts; the
+    # ratio of a huge `from` to Delta would not even convert to a round number
+    after = None if start is None else start / delta
+    silent_round = None if after is None or after > MAX_ROUNDS else math.ceil(after - 1e-9)
     return Link(imp.link(receiver, sender), imp.seed, receiver, sender, channel, silent_round)
 
 

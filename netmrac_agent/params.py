@@ -33,8 +33,9 @@ from netmrac.model.scenario import parse_impairments
 from netmrac.model.validate import (check_timeout, check_window,
                                     TimedConfig, Timing, check_bool, check_filter_order,
                                     check_filter_poles,
-                                    check_gains, check_id_list, check_plant_state, check_timing,
-                                    check_transfer_function, check_tuner, check_weights)
+                                    check_gains, check_id_list, check_plant_state, check_rk4_step,
+                                    check_signal, check_timing, check_transfer_function,
+                                    check_tuner, check_weights)
 
 from netmrac.agent.dynamics import ControllerParams, FollowerParams
 
@@ -174,10 +175,14 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
                             error_form=choice("adaptation.error", ERROR_FORMS),
                             norm_scope="agent", bias=bias)
     theta0 = check_gains(items("initial.theta"), plant.order, bias, source, "initial.theta")
-    follower = FollowerParams(plant=plant, x0=x0, input_disturbance=num("disturbance.input"),
-                              output_disturbance=num("disturbance.output"), theta0=theta0)
+    follower = FollowerParams(
+        plant=plant, x0=x0, theta0=theta0,
+        input_disturbance=check_signal(get("disturbance.input"), source, "disturbance.input"),
+        output_disturbance=check_signal(get("disturbance.output"), source, "disturbance.output"))
     timing = check_timing(get("timing.dt"), get("timing.delta"), source=source,
                           rounds=get("timing.rounds"))
+    check_rk4_step(plant.poles(), timing.dt, source, "plant.den")
+    check_rk4_step(poles, timing.dt, source, "filter.poles")
     return AgentConfig(agent_id=agent_id, m=m, mode=choice("mode", MODES),
                        in_weights=in_weights, leader_weight=leader_w, out_weights=out_weights,
                        follower=follower, ctrl=ctrl, timing=timing,

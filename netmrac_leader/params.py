@@ -23,7 +23,8 @@ from netmrac.model.reference import Reference
 from netmrac.model.transfer import TransferFunction
 from netmrac.model.validate import (check_timeout, check_window,
                                     TimedConfig, Timing, check_name_list, check_reference,
-                                    check_timing, check_transfer_function)
+                                    check_reference_sampling, check_rk4_step, check_timing,
+                                    check_transfer_function)
 from netmrac.base.errors import ConfigError
 from netmrac.base.yamlfile import check_numbers
 
@@ -121,6 +122,9 @@ def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader
         component_field=lambda k, key: f"reference.{plural[key]}[{k}]")
     timing = check_timing(get("timing.dt"), get("timing.delta"), source=source,
                           rounds=get("timing.rounds"))
+    check_rk4_step(tf.poles(), timing.dt, source, "leader.den")
+    check_reference_sampling(ref, timing.dt, source,
+                             component_field=lambda k, key: f"reference.{plural[key]}[{k}]")
     return LeaderConfig(mode=mode, tf=tf, reference=ref, timing=timing,
                         ready_nodes=check_name_list(rd.list("ready_nodes"), source, "ready_nodes",
                                                     allowed="node names"),

@@ -42,6 +42,7 @@ from netmrac.model.reference import Reference
 from netmrac.model import shipped
 from netmrac.model.transfer import TransferFunction
 from netmrac.model.validate import (MISSING, Timing, TunerSpec, check_bool, check_filter_order,
+                                    check_reference_sampling, check_rk4_step, check_signal,
                                     check_filter_poles, check_gains, check_plant_state,
                                     check_reference, check_timing, check_transfer_function,
                                     check_tuner)
@@ -381,10 +382,15 @@ def build_scenario(data: Any, text: str, source: str, g: Graph, graph_text: str,
     bias = check_bool(ada.raw("bias", False), source, ada.field("bias"))
 
     timing = _timing(top.sub("timing", ("dt", "delta", "duration", "coupling")), duration)
+    # what RK4 integrates and what is known to be stable stays stable at the step dt
+    check_rk4_step(leader.poles(), timing.dt, source, "leader.den")
+    check_rk4_step(poles, timing.dt, source, filt.field("poles"))
+    check_reference_sampling(reference, timing.dt, source)
     dist = top.sub("disturbance", ("input", "output"), {})
-    v_u, v_y = dist.number("input", 0.0), dist.number("output", 0.0)
+    v_u, v_y = (check_signal(dist.raw(key, 0.0), source, dist.field(key))
+                for key in ("input", "output"))
     initial = top.sub("initial", ("theta", "plant_state"), {})
-    agents = _agents(top, g, leader, poles, bias, v_u, v_y, initial)
+    agents = _agents(top, g, leader, poles, bias, v_u, v_y, initial, timing.dt)
     check_filter_order(poles, agents[0].plant.order, source, filt.field("poles"))
     impairments = parse_impairments(top.raw("impairments", "none"), source, g, error_form,
                                     timing)
@@ -533,7 +539,7 @@ def _timing(f: Fields, duration: float | None) -> Timing:
 
 
 def _agents(top: Fields, g: Graph, leader: TransferFunction, poles, bias: bool,
-            v_u: float, v_y: float, initial: Fields) -> tuple[AgentSpec, ...]:
+            v_u: float, v_y: float, initial: Fields, dt: float) -> tuple[AgentSpec, ...]:
     plants = top.raw("plants")
     if plants == "paper":
         plants = {"default": "paper"}
@@ -560,7 +566,7 @@ def _agents(top: Fields, g: Graph, leader: TransferFunction, poles, bias: bool,
         else:
             spec_raw, field = pf.raw("default"), "plants.default"
         specs.append(_agent(top.source, field, spec_raw, g.m, i, leader, poles, bias, v_u, v_y,
-                            theta_init, initial))
+                            theta_init, initial, dt))
     orders = {s.plant.order for s in specs}
     if len(orders) > 1:
         raise ConfigError(top.source, "plants", f"mixes plant orders {sorted(orders)}",
@@ -569,15 +575,18 @@ def _agents(top: Fields, g: Graph, leader: TransferFunction, poles, bias: bool,
 
 
 def _agent(source: str, field: str, raw: Any, m: int, i: int, leader: TransferFunction, poles,
-           bias: bool, v_u: float, v_y: float, theta_init: Any, initial: Fields) -> AgentSpec:
+           bias: bool, v_u: float, v_y: float, theta_init: Any, initial: Fields,
+           dt: float) -> AgentSpec:
     if raw == "paper":
         plant, x0_raw, vu, vy = paper_plant(m, i), None, v_u, v_y
     else:
         f = Fields(raw, source, field, ("num", "den", "x0", "input_disturbance",
                                         "output_disturbance"))
         plant = _transfer_function(f)
+        check_rk4_step(plant.poles(), dt, source, f.field("den"))
         x0_raw = f.raw("x0") if f.has("x0") else None
-        vu, vy = f.number("input_disturbance", v_u), f.number("output_disturbance", v_y)
+        vu, vy = (check_signal(f.raw(key, default), source, f.field(key))
+                  for key, default in (("input_disturbance", v_u), ("output_disturbance", v_y)))
     n = plant.order
     if x0_raw is not None:
         x0 = check_plant_state(x0_raw, n, source, f"{field}.x0")

@@ -19,8 +19,9 @@ from typing import Any, Callable, Sequence
 from netmrac.base.errors import ConfigError, quote
 from netmrac.base.yamlfile import check_number, check_numbers, describe
 from netmrac.graph.graph import TOLERANCE
-from netmrac.model.defaults import (COUPLINGS, MAX_COEFFICIENT, MAX_DT, MAX_ROUNDS, MAX_TIMEOUT,
-                                    MAX_WINDOW, MIN_DELTA, REFERENCE_KINDS, TUNERS)
+from netmrac.model.defaults import (COUPLINGS, MAX_COEFFICIENT, MAX_DT, MAX_ROUNDS, MAX_SIGNAL,
+                                    MAX_TIMEOUT, MAX_WINDOW, MIN_DELTA, REFERENCE_KINDS,
+                                    RK4_REAL_LIMIT, TUNERS)
 from netmrac.model.reference import Reference, Sinusoid
 from netmrac.model.transfer import TransferFunction, assumption1_problems
 
@@ -200,6 +201,13 @@ def check_transfer_function(num: Any, den: Any, source: str, field: str, *,
             if abs(c) > MAX_COEFFICIENT:      # 1e308 would overflow RK4 into numpy warnings
                 raise ConfigError(source, f"{field}.{key}[{k}]", f"is out of range ({c:g})",
                                   f"|coefficient| <= {MAX_COEFFICIENT:g} (MAX_COEFFICIENT)")
+        lead = values[0] if len(values) > 1 else 0.0
+        if lead != 0.0 and max(abs(c) for c in values) / abs(lead) > MAX_COEFFICIENT:
+            # its roots would be as large as that ratio (np.roots overflows for 5e-324)
+            raise ConfigError(source, f"{field}.{key}[0]", f"is {lead:g}, too small beside the "
+                              f"other coefficients (up to {max(abs(c) for c in values):g})",
+                              f"a leading coefficient with |c_k / c_0| <= {MAX_COEFFICIENT:g} "
+                              "(MAX_COEFFICIENT), or leave a zero term out")
         coefficients[key] = tuple(values)
     tf = TransferFunction(coefficients["num"], coefficients["den"])
     problems = assumption1_problems(tf, leader=leader)
@@ -240,7 +248,7 @@ def check_filter_order(poles: Sequence[float], order: int, source: str, field: s
 
 def check_plant_state(x0: Any, order: int, source: str, field: str) -> tuple[float, ...]:
     """The plant's initial state x(0): n numbers."""
-    values = tuple(check_numbers(check_list(x0, source, field), source, field))
+    values = check_signals(check_list(x0, source, field), source, field)
     if len(values) != order:
         raise ConfigError(source, field, f"has {len(values)} entries", f"{order} (the plant order)")
     return values
@@ -249,12 +257,76 @@ def check_plant_state(x0: Any, order: int, source: str, field: str) -> tuple[flo
 def check_gains(theta: Any, order: int, bias: bool, source: str, field: str, *,
                 alternatives: str = "") -> tuple[float, ...]:
     """Initial gains theta(0): p = 2n (+ 1 with bias) numbers (Eq. 16a)."""
-    values = tuple(check_numbers(check_list(theta, source, field), source, field))
+    values = check_signals(check_list(theta, source, field), source, field)
     p = 2 * order + int(bias)
     if len(values) != p:
         raise ConfigError(source, field, f"has {len(values)} entries",
                           f"{p} = 2n{' + 1 (bias)' if bias else ''}{alternatives}")
     return values
+
+
+def check_signal(value: Any, source: str, field: str) -> float:
+    """A reference level, disturbance, initial state or gain: finite, |value| <= MAX_SIGNAL.
+
+    A larger one puts the run past the divergence bound at once, and the run would then be
+    reported as diverged, blaming the tuner or the step.
+    """
+    return check_number(value, source, field, low=-MAX_SIGNAL, high=MAX_SIGNAL)
+
+
+def check_signals(value: Any, source: str, field: str) -> tuple[float, ...]:
+    """A list of at least one :func:`check_signal` value."""
+    numbers = check_numbers(value, source, field)
+    return tuple(check_signal(v, source, f"{field}[{k}]") for k, v in enumerate(numbers))
+
+
+def rk4_growth(z: complex) -> float:
+    """|R(z)|, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24: the factor by which one classical RK4
+    step of size dt multiplies the mode of a pole lambda, z = lambda dt."""
+    return abs(1 + z * (1 + z / 2 * (1 + z / 3 * (1 + z / 4))))
+
+
+def check_rk4_step(poles: Sequence[complex], dt: float, source: str, poles_field: str,
+                   dt_field: str = "timing.dt") -> None:
+    """Every stable pole stays stable under RK4 with step ``dt`` (|R(lambda dt)| <= 1).
+
+    A pole too fast for the step makes RK4 grow what decays -- the run then overflows and
+    looks like an adaptive-control divergence. Unstable poles (Re lambda >= 0) are left alone:
+    their growth is the plant's own.
+    """
+    for pole in poles:
+        pole = complex(pole)
+        if pole.real >= 0 or rk4_growth(pole * dt) <= 1.0 + 1e-12:
+            continue
+        # the largest stable step for this pole, by bisection (RK4's region lies in |z| < 2.9)
+        low, h = 0.0, min(dt, 2.9 / abs(pole))
+        for _ in range(60):
+            h_mid = (low + h) / 2
+            low, h = (h_mid, h) if rk4_growth(pole * h_mid) <= 1.0 else (low, h_mid)
+        shown = f"{pole.real:.4g}" if pole.imag == 0 else f"{pole:.4g}"
+        raise ConfigError(source, dt_field, f"is {dt:g}: too coarse for the pole {shown} of "
+                          f"{poles_field} (|lambda dt| = {abs(pole) * dt:.3g}; RK4 would make it "
+                          "grow)", f"{dt_field} <= {low:.3g} (RK4 damps a real pole up to "
+                          f"|lambda dt| = {RK4_REAL_LIMIT}), or a slower pole")
+
+
+def check_reference_sampling(reference: Reference, dt: float, source: str,
+                             field: Callable[[str], str] = lambda key: f"reference.{key}",
+                             component_field: Callable[[int, str], str] | None = None) -> None:
+    """The reference is resolved by the step ``dt``: sinusoids below the Nyquist frequency
+    1/(2 dt), a square wave's period at least 2 dt."""
+    nyquist = 0.5 / dt
+    name = component_field or (lambda k, key: f"{field('components')}[{k}].{key}")
+    for k, comp in enumerate(reference.components or ()):
+        if comp.frequency_hz > nyquist:
+            where = field("frequency_hz") if reference.kind == "sine" and component_field is None \
+                and len(reference.components) == 1 else name(k, "frequency_hz")
+            raise ConfigError(source, where, f"is {comp.frequency_hz:g} Hz, above the Nyquist "
+                              f"frequency {nyquist:g} Hz of timing.dt = {dt:g}",
+                              f"at most {nyquist:g} Hz, or a smaller timing.dt")
+    if reference.kind == "square" and reference.period < 2 * dt:
+        raise ConfigError(source, field("period"), f"is {reference.period:g} s, shorter than two "
+                          f"steps of timing.dt = {dt:g}", f"at least {2 * dt:g} s")
 
 
 def check_bool(value: Any, source: str, field: str) -> bool:
@@ -295,15 +367,16 @@ def check_reference(kind: Any, source: str, *, amplitude: Any = MISSING, offset:
             raise missing(source, field(key))
         return check_number(value, source, field(key), **bounds)
 
-    offset = number("offset", offset)
+    level = {"low": -MAX_SIGNAL, "high": MAX_SIGNAL}     # check_signal's bounds
+    offset = number("offset", offset, **level)
     if kind == "step":
-        return Reference(kind, amplitude=number("amplitude", amplitude), offset=offset,
+        return Reference(kind, amplitude=number("amplitude", amplitude, **level), offset=offset,
                          start=number("start", start, low=0.0))
     if kind == "square":
-        return Reference(kind, amplitude=number("amplitude", amplitude), offset=offset,
+        return Reference(kind, amplitude=number("amplitude", amplitude, **level), offset=offset,
                          period=number("period", period, low=0.0, low_open=True))
     if kind == "sine" and components is None:
-        comp = Sinusoid(number("amplitude", amplitude),
+        comp = Sinusoid(number("amplitude", amplitude, **level),
                         number("frequency_hz", frequency_hz, low=0.0), number("phase", phase))
         return Reference(kind, offset=offset, components=(comp,))
     if not components or (kind == "sine" and len(components) != 1):
@@ -314,7 +387,7 @@ def check_reference(kind: Any, source: str, *, amplitude: Any = MISSING, offset:
     comps = []
     for k, (a, f, p) in enumerate(components):
         values = []
-        for key, value, bounds in (("amplitude", a, {}), ("frequency_hz", f, {"low": 0.0}),
+        for key, value, bounds in (("amplitude", a, level), ("frequency_hz", f, {"low": 0.0}),
                                    ("phase", p, {})):
             if value is MISSING:
                 raise missing(source, name(k, key))
