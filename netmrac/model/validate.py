@@ -306,8 +306,17 @@ def check_rk4_step(poles: Sequence[complex], dt: float, source: str, poles_field
         shown = f"{pole.real:.4g}" if pole.imag == 0 else f"{pole:.4g}"
         raise ConfigError(source, dt_field, f"is {dt:g}: too coarse for the pole {shown} of "
                           f"{poles_field} (|lambda dt| = {abs(pole) * dt:.3g}; RK4 would make it "
-                          "grow)", f"{dt_field} <= {low:.3g} (RK4 damps a real pole up to "
+                          "grow)", f"{dt_field} <= {_three_digits_down(low):.3g} (RK4 damps a "
+                          "real pole up to "
                           f"|lambda dt| = {RK4_REAL_LIMIT}), or a slower pole")
+
+
+def _three_digits_down(x: float) -> float:
+    """``x`` rounded down to three significant digits (advice that is itself accepted)."""
+    if x <= 0 or not math.isfinite(x):
+        return x
+    unit = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return math.floor(x / unit) * unit
 
 
 def check_reference_sampling(reference: Reference, dt: float, source: str,

@@ -107,6 +107,21 @@ def test_bad_sections_are_one_line_errors_naming_the_field(scenario_file, sectio
     assert "\n" not in text and text.startswith(f"{path}: {field}:")
 
 
+@pytest.mark.parametrize("start", [1e308, 1e12])
+def test_a_silence_after_any_possible_run_never_starts(scenario_file, start):
+    # from / Delta beyond MAX_ROUNDS (1e308 would not even convert to a round number): the
+    # link is as if no silence were given, and the run equals the one without it
+    s = load_scenario(scenario_file("default", timing=SHORT,
+                                    impairments={"seed": 1, "silent": [{"agent": 3,
+                                                                        "from": start}]}))
+    assert NetworkLinks.for_scenario(s).empty
+    links = agent_links(s.impairments, 2, in_neighbours=[3], hears_leader=True,
+                        out_neighbours=[], delta=s.timing.delta)
+    assert all(link.silent_round is None for link in links.values())
+    base = simulate(load_scenario(scenario_file("default", timing=SHORT)))
+    assert np.array_equal(simulate(s).y, base.y)
+
+
 def test_error_links_exist_only_with_the_laplacian_form(scenario_file):
     # on path-5 agent 3 listens to 2, so 2 hears e_3 -- with the Laplacian form only
     section = {"links": {"2<-3": {"drop": 0.2}}}

@@ -87,3 +87,47 @@ def test_graph_option_replaces_the_scenario_graph(repo_root):
     s = load_scenario(repo_root / "netmrac/data/scenarios/default.yaml",
                       graph=repo_root / "netmrac/data/graphs/path_5.yaml")
     assert s.graph.name.startswith("path")
+
+
+@pytest.mark.parametrize("pole", [-2.7e3, -2.785e3, complex(-1e3, 2.5e3), complex(-1e-3, 2.8e3)])
+def test_rk4_step_accepts_poles_inside_the_stability_region(pole):
+    from netmrac.model.validate import check_rk4_step, rk4_growth
+    check_rk4_step([pole, pole.conjugate() if isinstance(pole, complex) else pole], 1e-3, "f",
+                   "leader.den")
+    assert rk4_growth(pole * 1e-3) <= 1.0
+
+
+@pytest.mark.parametrize("pole", [-2.79e3, -1e6, complex(-1e3, 2.7e3), complex(-1e-3, 2.9e3)])
+def test_rk4_step_refuses_a_stable_pole_it_would_make_grow_and_its_fix_works(pole):
+    from netmrac.model.validate import check_rk4_step, rk4_growth
+    assert rk4_growth(pole * 1e-3) > 1.0          # an independent look at the same factor
+    with pytest.raises(ConfigError) as err:
+        check_rk4_step([pole], 1e-3, "f", "plants.default.den")
+    text = str(err.value)
+    assert text.startswith("f: timing.dt: is 0.001: too coarse for the pole") and \
+        "plants.default.den" in text and "\n" not in text
+    suggested = float(text.split("timing.dt <= ")[1].split(" ")[0])
+    check_rk4_step([pole], suggested * 0.999, "f", "plants.default.den")   # the advice works
+    # unstable poles are the plant's own growth: never refused
+    check_rk4_step([complex(-pole.real, pole.imag) if isinstance(pole, complex) else -pole],
+                   1e-3, "f", "plants.default.den")
+
+
+@pytest.mark.parametrize("den", [(1.0, 5.0, 6.0), (1.0, 3001.0, 3000.0), (1.0, 2785.0, 2784.0),
+                                 (1.0, 2000.0, 2.0e6 / 2.5), (1.0, 100.0, 9.0e6)])
+def test_the_check_agrees_with_the_leaders_own_rk4_matrix(den):
+    # independent: the spectral radius of the step matrix the leader model integrates with
+    import numpy as np
+    from netmrac.leader.model import LeaderModel
+    from netmrac.model.reference import Reference
+    from netmrac.model.transfer import TransferFunction
+    from netmrac.model.validate import check_rk4_step
+    tf = TransferFunction((3.0, 3.0), den)
+    radius = np.abs(np.linalg.eigvals(LeaderModel(tf, Reference("step", amplitude=1.0),
+                                                  1e-3).M)).max()
+    try:
+        check_rk4_step(tf.poles(), 1e-3, "f", "leader.den")
+        refused = False
+    except ConfigError:
+        refused = True
+    assert refused == (radius > 1.0 + 1e-9), (den, radius)
