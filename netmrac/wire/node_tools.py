@@ -485,7 +485,7 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         nodes = _build_nodes(make_nodes, args)
         say(nodes[0], f"{CREATED_LINE} {', '.join(n.get_name() for n in nodes)}")
         finished = lambda: all(n.finished for n in nodes)  # noqa: E731
-        _SPINNING["now"] = True       # SIGHUP now stops the loop at a safe point
+        _SPINNING["now"] = True       # a stop signal now ends the loop at a safe point
         if os.environ.get("NETMRAC_EXECUTOR") == "single":
             executor = SingleThreadedExecutor()
             for node in nodes:
