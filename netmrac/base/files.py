@@ -43,6 +43,18 @@ def size_text(n: int) -> str:
     return f"{n} bytes"
 
 
+def path_exists(path: str | os.PathLike[str], *, file: bool = False) -> bool:
+    """Whether ``path`` names something (a regular file with ``file``), False for any path
+    the system refuses to look at: too long a name, a directory we may not search, a NUL
+    byte. ``Path.exists()`` raises for those, and a user's path must never be a traceback;
+    opening it with :func:`open_input_file` then names the reason in one line."""
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return False
+    return stat.S_ISREG(mode) if file else True
+
+
 def _path_error(path: str, what: str, exc: OSError) -> ConfigError:
     """The one line for an ``os.stat``/``os.open`` failure on a user-given ``path``."""
     code = exc.errno

@@ -35,6 +35,7 @@ import numpy as np
 import yaml
 
 from netmrac.base.errors import ConfigError
+from netmrac.base.files import path_exists
 from netmrac.model.defaults import ERROR_FORMS, FILTER_INPUTS, NORM_SCOPES
 from netmrac.model.impairments import Impairments, LinkImpairment, Silence, link_name
 from netmrac.model.matching import theta_star
@@ -344,7 +345,7 @@ def load_scenario(path: str | Path, *, graph: str | Path | None = None,
     else:
         rel = top.text("graph")
         graph_path = (Path(path).parent / rel)
-        if not graph_path.exists():
+        if not path_exists(graph_path):
             raise top.error("graph", f"names {rel!r}, which does not exist "
                             f"(resolved to {graph_path})",
                             "a graph file path relative to the scenario file, or --graph FILE")

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from netmrac.base.files import path_exists
+
 DATA_DIR = Path(__file__).resolve().parents[1] / "data"
 SCENARIO_DIR = DATA_DIR / "scenarios"
 GRAPH_DIR = DATA_DIR / "graphs"
@@ -47,10 +49,10 @@ def shipped_graphs() -> list[str]:
 
 def _resolve(name_or_path: str | Path, directory: Path) -> Path:
     path = Path(name_or_path)
-    if path.exists() or path.suffix or len(path.parts) > 1:
+    if path_exists(path) or path.suffix or len(path.parts) > 1:
         return path
     candidate = directory / f"{path.name}.yaml"
-    return candidate if candidate.is_file() else path
+    return candidate if path_exists(candidate, file=True) else path
 
 
 def scenario_path(name_or_path: str | Path) -> Path:
