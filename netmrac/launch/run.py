@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from netmrac.base.errors import ConfigError, RunError
+from netmrac.base.files import check_output_dir
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
 from netmrac.wire.node_tools import (CREATED_LINE, EXIT_GRACE, FINISHED_LINE, MAX_RT_PRIORITY,
@@ -133,13 +134,7 @@ def check_options(opts: LaunchOptions, processes: int = 0) -> None:
     if opts.mode not in ("sync", "realtime"):
         raise ConfigError("--mode", "", f"is {opts.mode!r}", "sync | realtime")
     check_rt_priority(opts.rt_priority, opts.mode)
-    out = Path(opts.out)
-    for parent in (out, *out.parents):
-        if parent.exists():
-            if not parent.is_dir():
-                raise ConfigError("--out", "", f"{out}: {parent} is not a directory",
-                                  "a directory for run folders (created if missing)")
-            break
+    check_output_dir(opts.out, "--out")     # the CLI's check, for the Python API too
 
 
 def safe_folder_name(name: str, limit: int = 64) -> str:

@@ -35,6 +35,7 @@ import numpy as np
 
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, run_cli
+from netmrac.base.files import path_exists
 from netmrac.paper import cells as C
 from netmrac.paper import defects, figures, search, sweep, tables, verdicts
 
@@ -84,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
     if args.duration is not None:
         timing["duration"] = args.duration
     out = Path(args.out)
-    if out.exists() and not out.is_dir():
+    if path_exists(out) and not out.is_dir():
         raise ConfigError("--out", "", f"{out} is not a directory", "a directory (created)")
     forms = FORMS[args.error_form]
     if args.ros and (args.impairments or args.table == "tuners"):
