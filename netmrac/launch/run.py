@@ -248,7 +248,7 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
     specs = [ChildSpec("recorder", [py, "-m", "netmrac.bag.recorder", "--ros-args",
                                     "--params-file", str(params["recorder"])], env,
                        ready_line="READY recorder", ready_timeout=opts.ready_timeout,
-                       alive_line=CREATED_LINE)]
+                       alive_line=CREATED_LINE, done_line=FINISHED_LINE)]
     agent_env = env | ({RT_PRIORITY_VARIABLE: str(opts.rt_priority)} if opts.rt_priority else {})
     for ids in groups:
         name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{_id_text(ids)}"
@@ -256,12 +256,14 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                                       _id_text(ids), "--ros-args", "--params-file",
                                       str(params["agents"])], agent_env,
                                ready_line=f"READY {agent_node(ids[-1])}",
-                               ready_timeout=opts.ready_timeout, alive_line=CREATED_LINE))
+                               ready_timeout=opts.ready_timeout, alive_line=CREATED_LINE,
+                               done_line=FINISHED_LINE))
     # the leader is up once its node exists: its READY waits for every other node (and, with
     # --only, for other hosts), which is not a start-up failure of the leader
     specs.append(ChildSpec("leader", [py, "-m", "netmrac.leader.node", "--ros-args",
                                       "--params-file", str(params["leader"])], env,
-                           ready_line=CREATED_LINE, ready_timeout=opts.ready_timeout))
+                           ready_line=CREATED_LINE, ready_timeout=opts.ready_timeout,
+                           done_line=FINISHED_LINE))
     if opts.only:
         specs = [s for s in specs if _selected(s.name, opts.only)]
     t0 = time.monotonic()
@@ -418,22 +420,16 @@ past that it hangs in rclpy's teardown and is stopped, on every host (its own ex
 Python timer, cannot run while a teardown spins in C holding the GIL)."""
 
 
-def _finished(sup: Supervisor, name: str) -> bool:
-    """``name`` printed FINISHED_LINE: it delivered everything, only its teardown remains."""
-    return any(ln.startswith(FINISHED_LINE) for ln in sup.output(name))
-
-
-def _stop_hung_in_teardown(sup: Supervisor, finished_at: dict[str, float]) -> None:
-    """Stop every child that finished more than TEARDOWN_LIMIT s ago and still runs.
+def _stop_hung_in_teardown(sup: Supervisor) -> None:
+    """Stop every child that printed FINISHED_LINE (its ``done_line``) more than
+    TEARDOWN_LIMIT s ago and still runs.
 
     A node that hangs in rclpy's teardown has done its work; without this, a launcher that
     hosts no leader (``--only agents:...`` on another host) would wait for it for ever.
     """
     now = time.monotonic()
-    for name in sup.running():
-        if name not in finished_at and _finished(sup, name):
-            finished_at[name] = now
-    hung = [n for n in sup.running() if now - finished_at.get(n, now) > TEARDOWN_LIMIT]
+    hung = [n for n in sup.running()
+            if (done := sup.done_at(n)) is not None and now - done > TEARDOWN_LIMIT]
     if hung:
         sup.stop_some(hung)
         for name in hung:
@@ -455,11 +451,10 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         return 1, [(str(exc), None)]
     grace_end = None
-    finished_at: dict[str, float] = {}      # when each running child printed FINISHED_LINE
     while True:
         if sup.stop_requested:
             return 130, []
-        _stop_hung_in_teardown(sup, finished_at)
+        _stop_hung_in_teardown(sup)
         failed = sup.failed()
         if failed:
             name, code = failed[0]
@@ -481,7 +476,7 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
                       flush=True)
                 # a node that delivered everything and then hung in rclpy's teardown (seen
                 # rarely: spinning inside Node.destroy_node) has done its work
-                done = {n for n in running if _finished(sup, n)}
+                done = {n for n in running if sup.done_at(n) is not None}
                 codes = sup.stop()
                 for n in sorted(done):
                     if codes.get(n) not in (0, 130, -2):

@@ -88,6 +88,9 @@ class ChildSpec:
         creation) and is only waiting for others. A child that printed it is not killed at its
         ready deadline while another starting child has not printed its own alive line yet
         (that one is the culprit: it is killed and retried, the others keep waiting for it).
+    done_line : str, optional
+        Text the child prints once its work is done and only its teardown remains;
+        :meth:`Supervisor.done_at` tells when it came.
     """
 
     name: str
@@ -98,6 +101,7 @@ class ChildSpec:
     retries: int = 1
     cwd: str | os.PathLike[str] | None = None
     alive_line: str | None = None
+    done_line: str | None = None
 
 
 class _Child:
@@ -117,6 +121,7 @@ class _Child:
         self.eof = False
         self.stop_requested = False
         self.started_at = time.monotonic()
+        self.done_at: float | None = None     # when ``spec.done_line`` came
         self.reader: threading.Thread | None = None
 
     def exited(self) -> bool:
@@ -337,9 +342,10 @@ class Supervisor:
         try:
             for raw in iter(stream.readline, b""):
                 line = raw.decode("utf-8", "replace").rstrip("\r\n")
-                ready_line, alive_line = child.spec.ready_line, child.spec.alive_line
-                self._emit(child, line, ready=bool(ready_line) and ready_line in line,
-                           alive=bool(alive_line) and alive_line in line)
+                spec = child.spec
+                self._emit(child, line, ready=bool(spec.ready_line) and spec.ready_line in line,
+                           alive=bool(spec.alive_line) and spec.alive_line in line,
+                           done=bool(spec.done_line) and spec.done_line in line)
         except (OSError, ValueError):
             pass
         finally:
@@ -354,14 +360,16 @@ class Supervisor:
                 self._cond.notify_all()
 
     def _emit(self, child: _Child, line: str, *, ready: bool = False,
-              alive: bool = False) -> None:
-        """Record one line of ``child``: memory (and readiness), log file, prefixed echo."""
+              alive: bool = False, done: bool = False) -> None:
+        """Record one line of ``child``: memory (readiness, its end), log file, prefixed echo."""
         with self._cond:
             child.lines.append(line)
             if ready:
                 child.ready = True
             if ready or alive:
                 child.alive = True
+            if done and child.done_at is None:
+                child.done_at = time.monotonic()
             self._cond.notify_all()
         if child.log is not None:
             try:
@@ -410,6 +418,11 @@ class Supervisor:
         """The last :data:`KEPT_LINES` lines ``name`` printed (stdout and stderr merged)."""
         with self._cond:
             return list(self._children[name].lines)
+
+    def done_at(self, name: str) -> float | None:
+        """``time.monotonic()`` when ``name`` printed its ``done_line``; None before that, or
+        for a child without one."""
+        return self._children[name].done_at
 
     def returncode(self, name: str) -> int | None:
         """Exit code of ``name`` (negative: killed by that signal), None while it runs."""
@@ -533,9 +546,7 @@ class Supervisor:
             Name -> exit code of every child (negative: the signal that ended it). Every
             child is reaped. Calling it again returns the same codes.
         """
-        unknown = [n for n in first if n not in self._children]
-        if unknown:
-            raise ValueError(f"stop(first=...) names unknown children: {unknown}")
+        self._check_known(first, "stop(first=...)")
         with self._cond:
             self._stop_requested = True
         ordered = list(dict.fromkeys(first))
@@ -551,12 +562,15 @@ class Supervisor:
                   grace: tuple[float, float] = DEFAULT_GRACE) -> dict[str, int]:
         """Stop only ``names`` (the same SIGINT, SIGTERM, SIGKILL escalation as :meth:`stop`);
         the others run on. Returns name -> exit code of each stopped child."""
-        unknown = [n for n in names if n not in self._children]
-        if unknown:
-            raise ValueError(f"stop_some() names unknown children: {unknown}")
+        self._check_known(names, "stop_some()")
         children = [self._children[n] for n in dict.fromkeys(names)]
         self._stop_group(children, grace)
         return {c.name: c.proc.returncode for c in children}
+
+    def _check_known(self, names: Collection[str], caller: str) -> None:
+        unknown = [n for n in names if n not in self._children]
+        if unknown:
+            raise ValueError(f"{caller} names unknown children: {unknown}")
 
     def _stop_group(self, children: list[_Child], grace: tuple[float, float]) -> None:
         for child in children:

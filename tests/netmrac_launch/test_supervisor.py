@@ -338,8 +338,8 @@ def test_a_launcher_without_the_leader_stops_a_node_hung_after_finishing(
             f"time.sleep(0.5)\nprint('{FINISHED_LINE} agent_2', flush=True)\n" + HANG)
     slow = "print('READY', flush=True)\nimport time; time.sleep(3)\n" + HANG  # never finishes
     with Supervisor(tmp_path / "logs", out=io.StringIO()) as sup:
-        specs = [ChildSpec("agent_1", py(done), ready_line="READY"),
-                 ChildSpec("agent_2", py(hung), ready_line="READY")]
+        specs = [ChildSpec("agent_1", py(done), ready_line="READY", done_line=FINISHED_LINE),
+                 ChildSpec("agent_2", py(hung), ready_line="READY", done_line=FINISHED_LINE)]
         result: list = []
         worker = threading.Thread(target=lambda: result.append(run._supervise(sup, specs)),
                                   daemon=True)
@@ -352,11 +352,11 @@ def test_a_launcher_without_the_leader_stops_a_node_hung_after_finishing(
         assert "agent_1 had finished" not in out
     # a node that has not finished is never stopped by this rule, however long it runs
     with Supervisor(tmp_path / "logs2", out=io.StringIO()) as sup:
-        sup.start_many([ChildSpec("agent_3", py(slow), ready_line="READY")])
-        finished_at: dict = {}
+        sup.start_many([ChildSpec("agent_3", py(slow), ready_line="READY",
+                                  done_line=FINISHED_LINE)])
         deadline = time.monotonic() + 2.5
         while time.monotonic() < deadline:
-            run._stop_hung_in_teardown(sup, finished_at)
+            run._stop_hung_in_teardown(sup)
             time.sleep(0.1)
-        assert sup.running() == ["agent_3"] and finished_at == {}
+        assert sup.running() == ["agent_3"] and sup.done_at("agent_3") is None
         sup.stop(grace=(0.5, 0.5))
