@@ -229,12 +229,14 @@ def check_number(value: Any, source: str, field: str, *, low: float | None = Non
     return value
 
 
-def check_numbers(value: Any, source: str, field: str, *, min_len: int = 1) -> list[float]:
-    """A list of at least ``min_len`` finite numbers."""
+def check_numbers(value: Any, source: str, field: str, *, min_len: int = 1,
+                  **bounds) -> list[float]:
+    """A list of at least ``min_len`` finite numbers, each within ``bounds`` (those of
+    :func:`check_number`)."""
     if not isinstance(value, list) or len(value) < min_len:
         raise ConfigError(source, field, f"must be a list of at least {min_len} numbers, got "
                           f"{describe(value)}", f"[n1, n2, ...] with at least {min_len} numbers")
-    return [check_number(v, source, f"{field}[{k}]") for k, v in enumerate(value)]
+    return [check_number(v, source, f"{field}[{k}]", **bounds) for k, v in enumerate(value)]
 
 
 _FLOAT_MAX_INT = int(sys.float_info.max)

@@ -201,11 +201,11 @@ def check_transfer_function(num: Any, den: Any, source: str, field: str, *,
             if abs(c) > MAX_COEFFICIENT:      # 1e308 would overflow RK4 into numpy warnings
                 raise ConfigError(source, f"{field}.{key}[{k}]", f"is out of range ({c:g})",
                                   f"|coefficient| <= {MAX_COEFFICIENT:g} (MAX_COEFFICIENT)")
-        lead = values[0] if len(values) > 1 else 0.0
-        if lead != 0.0 and max(abs(c) for c in values) / abs(lead) > MAX_COEFFICIENT:
+        lead, largest = (values[0] if len(values) > 1 else 0.0), max(map(abs, values))
+        if lead != 0.0 and largest / abs(lead) > MAX_COEFFICIENT:
             # its roots would be as large as that ratio (np.roots overflows for 5e-324)
             raise ConfigError(source, f"{field}.{key}[0]", f"is {lead:g}, too small beside the "
-                              f"other coefficients (up to {max(abs(c) for c in values):g})",
+                              f"other coefficients (up to {largest:g})",
                               f"a leading coefficient with |c_k / c_0| <= {MAX_COEFFICIENT:g} "
                               "(MAX_COEFFICIENT), or leave a zero term out")
         coefficients[key] = tuple(values)
@@ -248,7 +248,7 @@ def check_filter_order(poles: Sequence[float], order: int, source: str, field: s
 
 def check_plant_state(x0: Any, order: int, source: str, field: str) -> tuple[float, ...]:
     """The plant's initial state x(0): n numbers."""
-    values = check_signals(check_list(x0, source, field), source, field)
+    values = tuple(check_numbers(check_list(x0, source, field), source, field, **SIGNAL_BOUNDS))
     if len(values) != order:
         raise ConfigError(source, field, f"has {len(values)} entries", f"{order} (the plant order)")
     return values
@@ -257,7 +257,8 @@ def check_plant_state(x0: Any, order: int, source: str, field: str) -> tuple[flo
 def check_gains(theta: Any, order: int, bias: bool, source: str, field: str, *,
                 alternatives: str = "") -> tuple[float, ...]:
     """Initial gains theta(0): p = 2n (+ 1 with bias) numbers (Eq. 16a)."""
-    values = check_signals(check_list(theta, source, field), source, field)
+    values = tuple(check_numbers(check_list(theta, source, field), source, field,
+                                 **SIGNAL_BOUNDS))
     p = 2 * order + int(bias)
     if len(values) != p:
         raise ConfigError(source, field, f"has {len(values)} entries",
@@ -265,19 +266,15 @@ def check_gains(theta: Any, order: int, bias: bool, source: str, field: str, *,
     return values
 
 
+SIGNAL_BOUNDS = {"low": -MAX_SIGNAL, "high": MAX_SIGNAL}
+"""Of a reference level, disturbance, initial state or gain: a larger one puts the run past
+the divergence bound at once, and the run would then be reported as diverged, blaming the
+tuner or the step."""
+
+
 def check_signal(value: Any, source: str, field: str) -> float:
-    """A reference level, disturbance, initial state or gain: finite, |value| <= MAX_SIGNAL.
-
-    A larger one puts the run past the divergence bound at once, and the run would then be
-    reported as diverged, blaming the tuner or the step.
-    """
-    return check_number(value, source, field, low=-MAX_SIGNAL, high=MAX_SIGNAL)
-
-
-def check_signals(value: Any, source: str, field: str) -> tuple[float, ...]:
-    """A list of at least one :func:`check_signal` value."""
-    numbers = check_numbers(value, source, field)
-    return tuple(check_signal(v, source, f"{field}[{k}]") for k, v in enumerate(numbers))
+    """A reference level, disturbance, initial state or gain: finite, |value| <= MAX_SIGNAL."""
+    return check_number(value, source, field, **SIGNAL_BOUNDS)
 
 
 def rk4_growth(z: complex) -> float:
@@ -376,7 +373,7 @@ def check_reference(kind: Any, source: str, *, amplitude: Any = MISSING, offset:
             raise missing(source, field(key))
         return check_number(value, source, field(key), **bounds)
 
-    level = {"low": -MAX_SIGNAL, "high": MAX_SIGNAL}     # check_signal's bounds
+    level = SIGNAL_BOUNDS
     offset = number("offset", offset, **level)
     if kind == "step":
         return Reference(kind, amplitude=number("amplitude", amplitude, **level), offset=offset,
