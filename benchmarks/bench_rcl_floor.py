@@ -37,9 +37,9 @@ from netmrac.launch.domains import reserve_domain
 from netmrac.launch.environment import child_environment
 from netmrac.wire.codec import SampleCodec
 
+from bench_ros import udp_datagrams    # a sibling benchmark (its folder is on sys.path)
+
 HERE = Path(__file__).resolve().parent / "rcl_floor"
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_ros import udp_datagrams  # noqa: E402  (a sibling benchmark's helper)
 
 
 def _library_dirs() -> list[Path]:
