@@ -29,6 +29,7 @@ def python(code: str) -> subprocess.CompletedProcess:
                           text=True, timeout=120)
 
 
+@pytest.mark.slow
 def test_paper_m1_cell():
     net = nm.simulate(nm.load_scenario("paper_m1")).norms()["network"]
     assert net["l2_sampled"] == pytest.approx(77.19, abs=0.01)
@@ -115,6 +116,7 @@ def test_simulate_batch_returns_trajectories(short):
     np.testing.assert_allclose(runs[0].y, traj.y, rtol=1e-9, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_plot_returns_figures(short):
     from matplotlib.figure import Figure
     import matplotlib.pyplot as plt

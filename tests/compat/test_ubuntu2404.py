@@ -32,6 +32,7 @@ def test_the_stack_is_ubuntu_2404s() -> None:
     assert (numpy.__version__, scipy.__version__) == ("1.26.4", "1.11.4")
 
 
+@pytest.mark.slow
 def test_the_paper_cell_and_its_plots(tmp_path: Path) -> None:
     """The m = 1 cell of the paper (norms on np.trapz or np.trapezoid), and PNGs."""
     traj = nm.simulate(nm.load_scenario("paper_m1"))

@@ -20,6 +20,7 @@ def group_core(s, ids):
     return GroupCore([agent_config(agent_parameters(s, i)) for i in ids])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("graph, kind, error, processes", CASES,
                          ids=[f"{c[0][:-5]}-{c[1]}-{c[2]}-{len(c[3])}" for c in CASES])
 def test_groups_and_lone_agents_reproduce_the_network(scenario_file, graph, kind, error,

@@ -137,6 +137,7 @@ def test_error_links_exist_only_with_the_laplacian_form(scenario_file):
 SHORT = {"duration": 2.0, "delta": 0.005}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("error", ["local", "laplacian"])
 def test_trivial_impairments_leave_the_run_bit_identical(scenario_file, error):
     base = simulate(load_scenario(scenario_file("default", timing=SHORT,
@@ -162,6 +163,7 @@ def test_a_seeded_impaired_run_is_reproducible(scenario_file, error):
     assert np.abs(first.y - clean.y).max() > 1e-3
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("error", ["local", "laplacian"])
 def test_node_cores_taking_inputs_through_links_reproduce_the_simulation(scenario_file, error):
     """The API a ROS node uses (agent_links + Link.take before AgentCore.step) gives simulate()."""

@@ -26,6 +26,7 @@ def scenario_on(graph: str, duration: float = 0.1, **changes):
     return scenario.replace(**changes) if changes else scenario
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("graph, mode, error_form", [
     ("star_3.yaml", "sync", "local"),
     ("cyclic_5.yaml", "realtime", "local"),

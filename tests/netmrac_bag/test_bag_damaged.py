@@ -36,9 +36,11 @@ def chunk_spans(bag: SyntheticBag) -> list[tuple[int, int]]:
                   for c in summary.chunk_indexes)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fraction", [0.3, 0.6, 0.9, 0.999])
-def test_truncated_file_yields_a_prefix_and_warns(synthetic_bag: SyntheticBag, tmp_path: Path,
-                                                  fraction: float):
+def test_truncated_file_yields_a_prefix_and_warns(large_synthetic_bag: SyntheticBag,
+                                                  tmp_path: Path, fraction: float):
+    synthetic_bag = large_synthetic_bag
     size = synthetic_bag.mcap_path.stat().st_size
     messages, caught = read_cut(cut_copy(synthetic_bag, tmp_path, int(size * fraction)))
     truncation = [w for w in caught if issubclass(w.category, TruncatedBagWarning)]
@@ -60,6 +62,7 @@ def test_cut_inside_a_chunk_keeps_its_complete_blocks(synthetic_bag: SyntheticBa
     assert len(at_start) < len(inside) < len(at_end)
 
 
+@pytest.mark.slow
 def test_cut_after_the_data_keeps_every_message(synthetic_bag: SyntheticBag, tmp_path: Path):
     last_chunk_end = chunk_spans(synthetic_bag)[-1][1]
     size = synthetic_bag.mcap_path.stat().st_size
@@ -69,6 +72,7 @@ def test_cut_after_the_data_keeps_every_message(synthetic_bag: SyntheticBag, tmp
         assert any(issubclass(w.category, TruncatedBagWarning) for w in caught)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("compression", ["lz4", "none"])
 def test_truncated_columns_match_the_raw_prefix(tmp_path: Path, compression: str):
     bag = write_synthetic_bag(tmp_path / "bag", steps=800, compression=compression,

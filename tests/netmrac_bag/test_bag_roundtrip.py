@@ -51,6 +51,7 @@ def test_topics_have_types_counts_qos_and_hash(synthetic_bag: SyntheticBag):
         assert info.type_description_hash.startswith("RIHS01_")
 
 
+@pytest.mark.slow
 def test_columns_equal_per_message_deserialization(synthetic_bag: SyntheticBag):
     columns = netmrac.bag.read_joint_state_columns(synthetic_bag.bag_dir)
     assert set(columns) == {w.topic for w in synthetic_bag.messages if w.msg_type == JOINT_STATE}
@@ -82,6 +83,7 @@ def test_columns_reject_unknown_and_non_joint_state_topics(synthetic_bag: Synthe
         netmrac.bag.read_joint_state_columns(synthetic_bag.bag_dir, topics=["/clock"])
 
 
+@pytest.mark.slow
 def test_rosbags_reads_the_same_samples(synthetic_bag: SyntheticBag):
     expected = {(w.topic, w.log_time_ns): w for w in synthetic_bag.messages}
     seen = 0
@@ -101,6 +103,7 @@ def test_rosbags_reads_the_same_samples(synthetic_bag: SyntheticBag):
     assert seen == len(expected)
 
 
+@pytest.mark.slow
 def test_mcap_ros2_reads_the_same_samples(synthetic_bag: SyntheticBag):
     got = list(read_ros2_messages(str(synthetic_bag.mcap_path), log_time_order=False))
     assert len(got) == len(synthetic_bag.messages)

@@ -116,6 +116,7 @@ def test_writer_keeps_given_qos_and_lz4(tmp_path: Path):
     assert "best_effort" in (tmp_path / "b" / "metadata.yaml").read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("fast", [True, False], ids=["into-the-chunk", "one-by-one"])
 def test_writing_many_at_once_makes_the_bag_one_write_each_makes(tmp_path: Path, monkeypatch,
                                                                  fast: bool):

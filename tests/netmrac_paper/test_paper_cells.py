@@ -7,6 +7,7 @@ from netmrac.paper.tables import PAPER_T3
 from netmrac.sim.network import simulate
 
 
+@pytest.mark.slow
 def test_the_m1_cell_is_within_2_percent_of_the_paper_in_its_convention():
     cell = C.cell_norms(simulate(C.paper_scenario("star", 1)))
     assert cell["e"]["l2_sampled"] == pytest.approx(PAPER_T3["l2"]["star"][0], rel=0.02)

@@ -39,6 +39,7 @@ def mixed(scenario_file):
     return out
 
 
+@pytest.mark.slow
 def test_batch_equals_simulate_per_scenario(mixed):
     batched = simulate_batch(mixed)
     assert len({group_key(s) for s in mixed}) < len(mixed)        # something was stacked
@@ -55,6 +56,7 @@ def test_gradient_scenarios_share_a_group_whatever_beta_and_mu(mixed):
     assert group_key(c) != group_key(c.replace(tuner=dataclasses.replace(c.tuner, mu=0.3)))
 
 
+@pytest.mark.slow
 def test_a_diverging_scenario_is_retired_without_disturbing_the_others(mixed, scenario_file):
     bad = load_scenario(scenario_file("default", graph="cyclic_5.yaml", timing=SHORT,
                                       tuner={"kind": "gradient", "gamma": 1e7}))

@@ -69,7 +69,15 @@ HELD_CASES = [(1, "star", "gradient", "local", "applied", "agent", "sine"),
               (5, "star", "ht1", "local", "applied", "agent", "square")]
 
 
-@pytest.mark.parametrize("m, topology, kind, error, filter_input, scope, reference", HELD_CASES)
+def slow_but(cases: list[tuple], *fast: tuple) -> list:
+    """The cases as pytest params, all marked slow but ``fast`` (the fast loop's sample)."""
+    assert set(fast) <= set(cases)
+    return [case if case in fast else pytest.param(*case, marks=pytest.mark.slow)
+            for case in cases]
+
+
+@pytest.mark.parametrize("m, topology, kind, error, filter_input, scope, reference",
+                         slow_but(HELD_CASES, HELD_CASES[0], HELD_CASES[-1]))
 def test_sampled_network_is_the_reference_with_a_hold(m, topology, kind, error, filter_input,
                                                       scope, reference):
     """Same equations: netmrac's sampled network = the independent ODE with the round hold."""
@@ -83,11 +91,12 @@ def test_sampled_network_is_the_reference_with_a_hold(m, topology, kind, error, 
 
 # -- continuous coupling: the reference's own RK4 ---------------------------------------------
 GRAPHS = [("star", 5), ("cyclic", 5), ("path", 4), ("random", 9)]
+CONTINUOUS_CASES = [(topology, m, kind, error) for topology, m in GRAPHS
+                    for kind in ("gradient", "ht1", "ht2") for error in ("local", "laplacian")]
 
 
-@pytest.mark.parametrize("error", ["local", "laplacian"])
-@pytest.mark.parametrize("kind", ["gradient", "ht1", "ht2"])
-@pytest.mark.parametrize("topology, m", GRAPHS)
+@pytest.mark.parametrize("topology, m, kind, error",
+                         slow_but(CONTINUOUS_CASES, ("cyclic", 5, "ht2", "laplacian")))
 def test_continuous_equals_an_independent_rk4(topology, m, kind, error):
     s = scenario(topology, m, kind=kind, error=error, duration=0.4)
     y, theta = reference_rk4(s, hold=False)
@@ -179,6 +188,7 @@ def _divergence_time(exc: RunError) -> float:
     return float(match.group(2))
 
 
+@pytest.mark.slow
 def test_a_c40_like_run_diverges_near_4_4_s_in_continuous_time():
     s = scenario("cyclic", 13, kind="ht2", duration=4.8, **C40_LIKE)
     with pytest.raises(RunError, match=r"diverged: agent \d+ .*\(continuous coupling") as info:
@@ -210,6 +220,7 @@ def test_launch_refuses_continuous_coupling_naming_sampled():
         check_distributable(scenario("star", 5))
 
 
+@pytest.mark.slow
 def test_paper_defaults_to_continuous_and_says_so(tmp_path, capsys):
     import argparse
     import json

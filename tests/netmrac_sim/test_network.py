@@ -19,6 +19,7 @@ def with_tuner(s, **kw):
     return s.replace(tuner=dataclasses.replace(s.tuner, **kw))
 
 
+@pytest.mark.slow
 def test_matching_gains_track_the_leader_exactly(scenario_file):
     # theta(0) = theta*, no disturbance, zero states; adaptation frozen (gamma ~ 0): Lemma 2.
     s = load_scenario(scenario_file(disturbance={"input": 0.0, "output": 0.0},
@@ -38,6 +39,7 @@ def test_adapting_from_theta_star_stays_close_and_shrinks_with_delta(scenario_fi
     assert fine < 0.05 and fine < 0.7 * coarse
 
 
+@pytest.mark.slow
 def test_paper_m1_reproduces_the_papers_cell():
     norms = trajectory_norms(simulate(load_scenario("netmrac/data/scenarios/paper_m1.yaml")))
     assert norms["network"]["l2_sampled"] == pytest.approx(76.88, rel=0.02)
@@ -127,6 +129,7 @@ CASES = [("star_3.yaml", "gradient", "local"), ("cyclic_5.yaml", "ht1", "laplaci
          ("path_5.yaml", "ht2", "laplacian"), ("star_5.yaml", "ht2", "local")]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("graph, kind, error", CASES)
 def test_network_equals_an_independent_integration(scenario_file, graph, kind, error):
     s = load_scenario(scenario_file("default", graph=graph, tuner={"kind": kind, "gamma": 1.0,
@@ -138,6 +141,7 @@ def test_network_equals_an_independent_integration(scenario_file, graph, kind, e
     np.testing.assert_allclose(simulate(s).y, reference_integration(s), rtol=1e-9, atol=1e-9)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("graph, kind, error", CASES)
 def test_node_cores_reproduce_the_network(scenario_file, graph, kind, error):
     """m AgentCores exchanging round values (what the ROS nodes do) equal the simulation."""
@@ -169,6 +173,7 @@ def test_divergence_names_the_agent_and_time(scenario_file):
         simulate(s)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("filter_input, steady", [("applied", 10.0), ("commanded", 20.0)])
 def test_matching_gains_do_not_cancel_the_disturbance(scenario_file, filter_input, steady):
     # Remark 3 says the disturbance is cancelled; with theta = theta* it is not (the paper's

@@ -117,6 +117,7 @@ def _star_artists(ax) -> dict:
     return {"lines": lines, "listed": listed}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("which", ["star-5", "random-13"])
 def test_theta_star_is_visible_for_every_agent_and_gain(traj, traj13, which):
     import matplotlib.colors as mcolors
@@ -154,6 +155,7 @@ def _titles(fig) -> str:
                     [fig._suptitle.get_text() if fig._suptitle else ""])
 
 
+@pytest.mark.slow
 def test_titles_show_the_window(traj):
     whole = plots.trajectory_figures(traj, pyplot=False)
     assert all("t = " not in _titles(f) for f in whole.values())
@@ -164,6 +166,7 @@ def test_titles_show_the_window(traj):
                                                           pyplot=False))
 
 
+@pytest.mark.slow
 def test_overlay_compares_runs(traj, traj13, tmp_path):
     import matplotlib.pyplot as plt
 

@@ -61,6 +61,7 @@ def test_directory_loop_nul_and_path_through_a_file(tmp_path):
         assert words in str(err.value) and "\n" not in str(err.value), (path, err.value)
 
 
+@pytest.mark.slow
 def test_size_cap_is_checked_before_reading(tmp_path):
     huge = tmp_path / "huge.yaml"
     with open(huge, "wb") as fh:
@@ -269,6 +270,7 @@ STOPS_SLOWLY = textwrap.dedent("""\
     """)
 
 
+@pytest.mark.slow
 def test_second_stop_request_kills_the_nodes_but_spares_the_recorder(tmp_path):
     launcher = textwrap.dedent(f"""\
         import signal, time

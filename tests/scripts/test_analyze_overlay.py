@@ -11,6 +11,7 @@ from netmrac.model.scenario import load_scenario
 from netmrac.sim.network import simulate
 
 matplotlib = pytest.importorskip("matplotlib")
+pytestmark = pytest.mark.slow  # writes 11 PNGs per test
 
 KINDS = ("errors", "gains", "inputs", "norms", "outputs")
 
