@@ -114,11 +114,13 @@ def load_graph(path: str | _Path) -> Graph:
 
 
 def simulate(scenario: Scenario) -> Trajectory:
-    """Simulate the whole network in this process (the fine reference of every ROS run).
+    """Simulate the whole network in this process, in the scenario's ``timing.coupling``.
 
-    Every round of length Delta each agent holds r, y_l and its neighbours' outputs at t_k
-    and integrates its plant (Eq. 1), filters (Eqs. 14-15) and tuner (Eqs. 22, 33-35) with
-    RK4 of step dt.
+    Each agent integrates its plant (Eq. 1), filters (Eqs. 14-15) and tuner (Eqs. 22, 33-35)
+    with classical RK4 of step dt. ``sampled`` (the default): over every round of length
+    Delta each agent holds r, y_l and its neighbours' outputs at t_k, which is what a ROS run
+    computes (a sync run equals it to 1e-9). ``continuous``: the paper's network as one ODE,
+    every RK4 stage sees every signal at its own time (in process only).
 
     Parameters
     ----------

@@ -88,6 +88,10 @@ def run(args: argparse.Namespace) -> int:
     if path_exists(out) and not out.is_dir():
         raise ConfigError("--out", "", f"{out} is not a directory", "a directory (created)")
     forms = FORMS[args.error_form]
+    if args.impairments and coupling != "sampled" and getattr(args, "coupling", None):
+        raise ConfigError("--coupling", "", f"is {coupling}, but impairments (loss, delay, "
+                          "silence) are defined on the sampled network only",
+                          "--impairments without --coupling, or with --coupling sampled")
     if args.ros and (args.impairments or args.table == "tuners"):
         raise ConfigError("--ros", "", "checks the T3/T2 cells only (the sweeps are hundreds of "
                           "runs; impaired ROS runs are checked by "
@@ -186,9 +190,9 @@ def section(text: str, markdown: list[str], *, level: int = 2) -> None:
     markdown.append(f"\n{'#' * level} {text}\n")
 
 
-def settings(coupling: str = "sampled") -> dict:
-    """The settings every cell shares, as written into the JSON files."""
-    s = C.paper_scenario("star", 1, timing={"coupling": coupling})
+def settings(timing: dict | None = None) -> dict:
+    """The settings every cell shares (with the run's timing overrides), as written into JSON."""
+    s = C.paper_scenario("star", 1, timing=timing)
     return {"base": C.BASE_SCENARIO_NAME, "reference": repr(s.reference),
             "tuner": vars(s.tuner), "filter_poles": s.filter_poles,
             "filter_input": s.filter_input, "disturbance": {
@@ -307,7 +311,7 @@ def run_tables(output: Output, table: str, forms, timing=None, *, ros: bool = Fa
     for v in verdicts.paper_verdicts():
         print(f"  {v.line()}")
         markdown.append(f"- {v.line()}")
-    data = {"settings": settings(coupling), "coupling": coupling, "timings": timings,
+    data = {"settings": settings(timing), "coupling": coupling, "timings": timings,
             "paper": {"T3": tables.PAPER_T3, "T2": tables.PAPER_T2},
             "cells": [r.to_json() for r in all_results],
             "verdicts": verdict_json(all_results, forms, "T2")}
@@ -337,7 +341,7 @@ def run_tuners(output: Output, forms, timing=None) -> int:
                 f"graphs of seeds {search.CHECK_SEEDS}. Diverged runs count as unstable points. "
                 f"Computed with {COUPLING_NOTES[(timing or {}).get('coupling', 'sampled')]}."]
     coupling = (timing or {}).get("coupling", "sampled")
-    data = {"settings": settings(coupling), "coupling": coupling,
+    data = {"settings": settings(timing), "coupling": coupling,
             "grid": search.TUNER_GRID, "seed": search.SEARCH_SEED,
             "check_seeds": search.CHECK_SEEDS, "forms": {}}
     for form in forms:
@@ -398,7 +402,7 @@ def run_impairments(output: Output, forms, timing=None) -> int:
                 f"impairment seed {sweep.SWEEP_SEED}, {COUPLING_NOTES['sampled']}. "
                 f"Cells: L2 (paper convention) / L∞ of e."]
     print(COUPLING_NOTES["sampled"])
-    data = {"settings": settings(), "coupling": "sampled", "timing": tm,
+    data = {"settings": settings(tm), "coupling": "sampled", "timing": tm,
             "loss": sweep.SWEEP_LOSS,
             "delay": sweep.SWEEP_DELAY, "forms": {}}
     for form in forms:

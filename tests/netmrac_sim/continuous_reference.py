@@ -2,8 +2,8 @@
 
 The whole network is ONE ODE  X' = F(t, X)  with X = [x_l, x_i, z_i, omega_i, theta_i (, xi_i)]
 over all agents i, written directly from the paper (nothing of netmrac's dynamics, coupling,
-filter, tuner or leader code is used; a scenario only supplies plants, gains, weights, theta(0)
-and x0):
+filter, tuner, leader or reference code is used; a scenario only supplies plants, gains,
+weights, theta(0) and x0, and r(t) is written here from the file's ``reference`` section):
 
     leader     x_l' = A_l x_l + B_l r(t),   y_l = C_l x_l                               (Eq. 2)
     plant      x_i' = A_i x_i + B_i (u_i + v_u,i),   y_i = C_i x_i + v_y,i               (Eq. 1)
@@ -23,8 +23,25 @@ sampled network a distributed system computes (the leader keeps integrating with
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.integrate import solve_ivp
+
+
+def reference_signal(spec):
+    """r(t) from a scenario file's ``reference`` mapping (step, square, sine, sines)."""
+    kind, offset, amplitude = spec["kind"], spec.get("offset", 0.0), spec.get("amplitude", 0.0)
+    if kind == "step":
+        start = spec.get("start", 0.0)
+        return lambda t: offset + (amplitude if t >= start else 0.0)
+    if kind == "square":
+        period = spec["period"]
+        return lambda t: offset + (amplitude if t % period < period / 2 else -amplitude)
+    waves = [(c["amplitude"], c["frequency_hz"], c.get("phase", 0.0))
+             for c in ([spec] if kind == "sine" else spec["components"])]
+    return lambda t: offset + sum(a * math.sin(2 * math.pi * f * t + phase)
+                                  for a, f, phase in waves)
 
 
 def canonical(num, den):
@@ -47,6 +64,7 @@ class ReferenceNetwork:
 
     def __init__(self, s):
         self.s = s
+        self.r = reference_signal(s.data["reference"])
         self.m = m = s.m
         self.W = np.asarray(s.graph.adjacency, float)
         self.a_l = np.asarray(s.graph.leader_weights, float)
@@ -104,12 +122,12 @@ class ReferenceNetwork:
         yl, y = self.outputs(X)
         ref = self.W @ y + self.a_l * yl
         out = self.W.T @ (y - ref)
-        return float(self.s.reference(t)), ref, out
+        return self.r(t), ref, out
 
     def rhs(self, t, X, held=None):
         """dX/dt; ``held = (r, ref, out)`` freezes the followers' inputs (sampled network)."""
         xl, x, z, w, th, xi = self.split(X)
-        r_now = float(self.s.reference(t))
+        r_now = self.r(t)
         r, ref, out = self.coupling(t, X) if held is None else held
         y = np.einsum("ij,ij->i", self.C, x) + self.vy
         cols = [np.full((self.m, 1), r), z, w, y[:, None]]

@@ -103,6 +103,15 @@ def test_continuous_equals_an_independent_rk4(topology, m, kind, error):
     assert_equal_runs(simulate(s), y, theta, 1e-8)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("kind, error", [("ht1", "laplacian"), ("gradient", "local")])
+def test_continuous_equals_an_independent_rk4_at_m13_over_2_s(kind, error):
+    """The widest graph over a longer horizon, where the sampled network is visibly off."""
+    s = scenario("cyclic", 13, kind=kind, error=error, duration=2.0)
+    y, theta = reference_rk4(s, hold=False)
+    assert_equal_runs(simulate(s), y, theta, 1e-8)
+
+
 def test_continuous_records_every_delta_and_batches_alike():
     """With continuous coupling Delta only sets the output sampling; the batch agrees."""
     fine = scenario("cyclic", 5, kind="ht2", error="laplacian", duration=0.6)
@@ -235,6 +244,7 @@ def test_paper_defaults_to_continuous_and_says_so(tmp_path, capsys):
     assert run() == 0
     data = json.loads((tmp_path / "paper.json").read_text())
     assert data["coupling"] == data["settings"]["timing"]["coupling"] == "continuous"
+    assert data["settings"]["timing"]["duration"] == 2.0  # the run's timing, not the base's
     assert "continuous coupling" in capsys.readouterr().out
     assert "continuous coupling" in (tmp_path / "paper.md").read_text()
     assert run("--coupling", "sampled") == 0
@@ -242,3 +252,5 @@ def test_paper_defaults_to_continuous_and_says_so(tmp_path, capsys):
     with pytest.raises(ConfigError, match=r"--coupling: is continuous.*\(allowed: --coupling "
                                           r"sampled"):
         run("--coupling", "continuous", "--ros")
+    with pytest.raises(ConfigError, match=r"--coupling: is continuous.*sampled network only"):
+        run("--coupling", "continuous", "--impairments")
