@@ -284,8 +284,13 @@ class InputGuard:
                           "cannot trust this input (docs/security.md)")
 
     def check_publishers(self, node) -> None:
-        """Raise NodeFailure if a node other than the sender publishes on the topic."""
-        foreign, unnamed = [], False
+        """Raise NodeFailure unless the sender's one publisher is all that writes the topic.
+
+        A node of another name is an intruder; so is a second publisher under the sender's
+        name (a node that forges it): a run has one node of each name, with one publisher
+        per topic, so two of them cannot both be genuine.
+        """
+        foreign, unnamed, named = [], False, 0
         for info in node.get_publishers_info_by_topic(self.topic):
             if info.node_name in UNKNOWN_NAMES or info.node_namespace in UNKNOWN_NAMES:
                 unnamed = True
@@ -293,6 +298,11 @@ class InputGuard:
             full = info.node_namespace.rstrip("/") + "/" + info.node_name
             if full != "/" + self.sender:
                 foreign.append(full)
+            else:
+                named += 1
+        if named > 1:
+            foreign.append(f"{named} publishers that call themselves /{self.sender} (a run has "
+                           "one; the others forge its name)")
         now = time.monotonic()
         if not unnamed:
             self.unnamed_since = None

@@ -3,8 +3,9 @@ publisher on ``/agent_2/y`` never ends with exit 0 and changed numbers.
 
 The choice: an untrusted input ends the run with one line naming the topic and the intruder
 (exit 1 from the launcher). A foreign node on the topic is caught by the publisher check (the
-ROS graph's node names) or by its first sample (frame_id); a forged node name with a
-malformed sample by the per-sample layout check -- and no node prints a traceback.
+ROS graph's node names) or by its first sample (frame_id); a forged node name by the second
+publisher it adds under that name, and a malformed sample by the per-sample layout check --
+and no node prints a traceback.
 """
 from __future__ import annotations
 
@@ -120,12 +121,30 @@ def test_a_foreign_publisher_on_an_input_ends_the_run(tmp_path):
     assert "Traceback" not in text + _node_output(run_dir)
 
 
+def test_a_second_publisher_forging_the_senders_name_ends_the_run(tmp_path):
+    """A node that calls itself agent_2 and sends well-formed JointState samples: the name and
+    the layout pass, but the topic then has two publishers named /agent_2."""
+    code, text, run_dir = _run_with_intruder(tmp_path, "agent_2", "joint_state")
+    if code == 0:
+        assert _numbers_unchanged(run_dir, tmp_path), text[-3000:]
+        pytest.fail("the run finished before the forger was seen: " + text[-2000:])
+    assert code == 1, text[-3000:]
+    error = [ln for ln in text.splitlines() if ln.startswith("error: ") and " failed (exit" in ln]
+    assert error and "agent_3" in error[-1] and "/agent_2/y" in error[-1], text[-3000:]
+    assert "2 publishers that call themselves /agent_2" in error[-1], error[-1]
+    assert "Traceback" not in text + _node_output(run_dir)
+
+
 def test_a_malformed_sample_under_a_forged_name_is_one_line_no_traceback(tmp_path):
+    """Whichever check sees the forger first, its second publisher or its first sample (both
+    unit-tested in tests/netmrac_wire/test_input_guard.py), the run ends in one line."""
     code, text, run_dir = _run_with_intruder(tmp_path, "agent_2", "garbage")
     assert code == 1, text[-3000:]
     error = [ln for ln in text.splitlines() if ln.startswith("error: ") and " failed (exit" in ln]
-    assert error and "/agent_2/y: rejected a sample" in error[-1], text[-3000:]
-    assert "not a CDR JointState" in error[-1], error[-1]
+    assert error and ("/agent_2/y: rejected a sample" in error[-1] and
+                      "not a CDR JointState" in error[-1] or
+                      "/agent_2/y: published by 2 publishers that call themselves /agent_2"
+                      in error[-1]), text[-3000:]
     assert "Traceback" not in text + _node_output(run_dir)
 
 
@@ -136,8 +155,10 @@ def test_a_leader_block_too_short_for_a_stamp_is_one_line_no_traceback(tmp_path)
     assert code == 1, text[-3000:]
     error = [ln for ln in text.splitlines() if ln.startswith("error: ") and " failed (exit" in ln]
     assert error and "/netmrac/leader_block" in error[-1], text[-3000:]   # agent or recorder
-    # every subscriber of the block refuses it (the recorder may be the first to end the run)
+    # a subscriber refuses the block, or sees a second publisher named /leader first (the
+    # recorder may be the first to end the run)
     refusals = [ln for ln in text.splitlines() if "/netmrac/leader_block: " in ln and (
-        "rejected a sample: " in ln and "bytes, no header" in ln or "not a netmrac batch" in ln)]
+        "rejected a sample: " in ln and "bytes, no header" in ln or "not a netmrac batch" in ln
+        or "2 publishers that call themselves /leader" in ln)]
     assert refusals, text[-3000:]
     assert "Traceback" not in text + _node_output(run_dir)
