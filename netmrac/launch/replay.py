@@ -36,6 +36,7 @@ cleanly (no traceback).
 """
 from __future__ import annotations
 
+import heapq
 import importlib
 import math
 import signal
@@ -43,7 +44,7 @@ import struct
 import sys
 import tempfile
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import ExitStack
 from dataclasses import dataclass, field
 from typing import Any
@@ -265,6 +266,46 @@ def _timeline(bag: Bag, topics: list[str], asked: str) -> str:
     return asked
 
 
+def _stamp_of(message: RawMessage) -> int | None:
+    """The header stamp (ns) of a stamped type, else None."""
+    return stamp_ns(message.data) if message.msg_type in STAMPED_TYPES else None
+
+
+def stamp_lag(messages: Iterable[RawMessage]) -> int:
+    """How far (ns) a stamp trails the newest one stored before it: the recorder logs an
+    agent's samples up to its window of rounds after the leader's (one pass, nothing kept)."""
+    latest = lag = 0
+    for message in messages:
+        stamp = _stamp_of(message)
+        if stamp is not None:
+            latest, lag = max(latest, stamp), max(lag, latest - stamp)
+    return lag
+
+
+def in_stamp_order(messages: Iterable[RawMessage], lag: int
+                   ) -> Iterator[tuple[int | None, RawMessage, int | None]]:
+    """Sim timeline: (time ns, message, stamp) in stamp order, from storage order.
+
+    A reorder buffer: a message leaves once its stamp is below the newest stamp minus ``lag``
+    (:func:`stamp_lag` of the same messages), since nothing stored later is earlier than that.
+    A message without a stamp keeps its place: the newest stamp before it (None at first).
+    Equal stamps keep their storage order.
+    """
+    buffer: list[tuple[int, int, RawMessage, int | None]] = []
+    latest = -1
+    for seq, message in enumerate(messages):
+        stamp = _stamp_of(message)
+        if stamp is not None:
+            latest = max(latest, stamp)
+        heapq.heappush(buffer, (latest if stamp is None else stamp, seq, message, stamp))
+        while buffer[0][0] < latest - lag:
+            at, _, ready, ready_stamp = heapq.heappop(buffer)
+            yield (at if at >= 0 else None), ready, ready_stamp
+    while buffer:
+        at, _, ready, ready_stamp = heapq.heappop(buffer)
+        yield (at if at >= 0 else None), ready, ready_stamp
+
+
 class Player:
     """Publishers of a :class:`ReplayPlan` on ``node``, and the timed replay loop."""
 
@@ -280,6 +321,7 @@ class Player:
             self.clock_pub = node.create_publisher(Clock, CLOCK, plan.clock_qos)
         self.created = time.monotonic()
         self.published = 0
+        self.lag: int | None = None        # see prepare()
 
     def all_publishers(self) -> list:
         return list(self.publishers.values()) + ([self.clock_pub] if self.clock_pub else [])
@@ -316,28 +358,27 @@ class Player:
             # sample sent in between is lost to a volatile reader, so let discovery settle
             time.sleep(SETTLE_S)
 
+    def prepare(self) -> None:
+        """Sim timeline: read the bag once for the reorder buffer's lag (before timing starts)."""
+        if self.lag is None:
+            self.lag = stamp_lag(self._messages()) if self.plan.timeline == "sim" else 0
+
     def play(self) -> None:
         """Replay once, or until interrupted with ``loop``."""
+        self.prepare()
         while True:
-            self._play_once()
+            self._play_once(self.lag)
             if not self.opts.loop:
                 return
 
-    def _play_once(self) -> None:
+    def _play_once(self, lag: int) -> None:
         clock_ns = -1
-        sim = self.plan.timeline == "sim"
         origin: int | None = None     # timeline value (ns) of the first timed message
         start_wall = 0.0
-        latest = -1                   # sim: the latest stamp so far (the timeline never goes back)
         scale = 1e-9 / self.opts.rate
-        for topic, msg_type, log_time, data in self._messages():
-            stamp = stamp_ns(data) if msg_type in STAMPED_TYPES else None
-            if sim:
-                if stamp is not None and stamp > latest:
-                    latest = stamp
-                at = latest if latest >= 0 else None
-            else:
-                at = log_time
+        timed = in_stamp_order(self._messages(), lag) if self.plan.timeline == "sim" else (
+            (message.log_time_ns, message, _stamp_of(message)) for message in self._messages())
+        for at, (topic, _type, _log_time, data), stamp in timed:
             if at is not None:
                 if origin is None:
                     origin, start_wall = at, time.monotonic()
@@ -378,6 +419,7 @@ def replay(plan: ReplayPlan, ros_args: list[str] | None = None, out=sys.stdout) 
     try:
         node = rclpy.create_node("netmrac_replay")
         player = Player(node, plan)
+        player.prepare()
         timeline = ("simulated time (header stamps)" if plan.timeline == "sim"
                     else "recorded wall-clock times")
         print(f"replay: {plan.bag.source}: {plan.message_count} messages on "

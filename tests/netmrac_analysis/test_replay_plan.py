@@ -100,3 +100,48 @@ def test_timeline_and_waited_topics(bag: Path, tmp_path: Path) -> None:
     assert len(plan_replay(bag, ReplayOptions(wait_subscribers=[])).wait_topics) == 9
     with pytest.raises(ConfigError, match="--wait-subscribers: /leader/r: is not a replayed"):
         plan_replay(bag, ReplayOptions(topics=["/leader/y"], wait_subscribers=["/leader/r"]))
+
+
+# -- the sim timeline's order: stamps, not storage ---------------------------------------------
+
+def _lagged_messages(rounds: int, lag_rounds: int):
+    """Storage order as the recorder writes it: leader round k, then agent round k - lag."""
+    from netmrac.bag import RawMessage
+    from netmrac.wire import JOINT_STATE
+    from netmrac.wire.codec import SampleCodec
+
+    leader, agent = SampleCodec("leader", ["r", "y"]), SampleCodec("agent_1", ["y"])
+    out = [RawMessage("/info", "std_msgs/msg/String", 0, b"untimed")]
+    for k in range(rounds + lag_rounds):
+        if k < rounds:
+            out.append(RawMessage("/leader/y", JOINT_STATE, k, leader.encode(k * 5_000_000,
+                                                                             [k, k])))
+        if k >= lag_rounds:
+            j = k - lag_rounds
+            out.append(RawMessage("/agent_1/y", JOINT_STATE, k, agent.encode(j * 5_000_000,
+                                                                             [j])))
+    return out
+
+
+def test_sim_timeline_publishes_in_stamp_order_whatever_the_storage_order() -> None:
+    from netmrac.launch.replay import in_stamp_order, stamp_lag
+
+    stored = _lagged_messages(rounds=100, lag_rounds=64)
+    lag = stamp_lag(stored)
+    assert lag == 64 * 5_000_000
+    timed = list(in_stamp_order(stored, lag))
+    assert sorted(m for _, m, _ in timed) == sorted(stored)          # each message once
+    assert timed[0] == (None, stored[0], None)                       # untimed: keeps its place
+    stamps = [stamp for _, _, stamp in timed[1:]]
+    assert stamps == sorted(stamps)
+    assert [at for at, _, _ in timed[1:]] == stamps                  # each at its own stamp
+    # equal stamps keep their storage order: the leader's round before the agent's
+    assert [m.topic for _, m, _ in timed[1:3]] == ["/leader/y", "/agent_1/y"]
+
+
+def test_sim_timeline_of_an_ordered_bag_keeps_the_storage_order() -> None:
+    from netmrac.launch.replay import in_stamp_order, stamp_lag
+
+    stored = _lagged_messages(rounds=50, lag_rounds=0)
+    assert stamp_lag(stored) == 0
+    assert [m for _, m, _ in in_stamp_order(stored, 0)] == stored

@@ -224,3 +224,47 @@ def test_a_signal_stops_the_replay_cleanly(tmp_path: Path, fast_recorded: Path, 
     name = "SIGTERM" if sig == signal.SIGTERM else "SIGINT"
     assert f"replay: stopped by {name} after" in err
     assert "Traceback" not in err and "RCLError" not in err, err
+
+
+@pytest.fixture(scope="module")
+def lagging_recorded(tmp_path_factory: pytest.TempPathFactory, fast_recorded: Path) -> Path:
+    """fast_recorded as a recorder stores it when agents run 64 rounds behind the leader (its
+    window): every agent message logged 64 rounds after the leader's message of its round."""
+    from netmrac.bag import BagWriter
+
+    original = netmrac.bag.open_bag(fast_recorded)
+    leader_log = {stamp: m.log_time_ns for m in original.messages(["/leader/r"])
+                  for stamp in [int.from_bytes(bytes(m.data)[4:8], "little") * 10**9
+                                + int.from_bytes(bytes(m.data)[8:12], "little")]}
+    stamps = sorted(leader_log)
+    later = {s: leader_log[stamps[min(k + 64, len(stamps) - 1)]] for k, s in enumerate(stamps)}
+    messages = []
+    for m in original.messages():
+        stamp = int.from_bytes(bytes(m.data)[4:8], "little") * 10**9 + int.from_bytes(
+            bytes(m.data)[8:12], "little")
+        late = m.topic.startswith("/agent_") and stamp in later
+        messages.append((later[stamp] + 1 if late else m.log_time_ns, m))
+    messages.sort(key=lambda item: item[0])
+    root = tmp_path_factory.mktemp("lagging") / "bag"
+    with BagWriter(root) as writer:
+        for name, data in original.attachments().items():
+            writer.add_attachment(name, data, "application/yaml")
+        writer.add_metadata("netmrac", original.metadata()["netmrac"])
+        for t in original.topics.values():
+            writer.add_topic(t.topic, t.msg_type, t.offered_qos_profiles)
+        for log_time, m in messages:
+            writer.write(m.topic, bytes(m.data), log_time)
+    return root
+
+
+@pytest.mark.ros
+def test_on_sim_time_a_lagging_topic_arrives_with_its_round(tmp_path: Path,
+                                                             lagging_recorded: Path):
+    """Stored 64 rounds (0.32 s) late, /agent_2/y still arrives with the /leader/r of its
+    round: the sim timeline publishes by stamp, not by storage order."""
+    got, _ = replay_to_listener(tmp_path, lagging_recorded, {"/leader/r": 801, "/agent_2/y": 801},
+                                [], wait=("--wait-subscribers", "/leader/r", "/agent_2/y"))
+    assert got["messages"] == recorded(lagging_recorded, ["/leader/r", "/agent_2/y"])
+    leader, agent = got["arrivals"]["/leader/r"], got["arrivals"]["/agent_2/y"]
+    late = max(a - b for a, b in zip(agent, leader))
+    assert late < 0.1, f"/agent_2/y up to {late:.3f} s after the /leader/r of its round"
