@@ -14,6 +14,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import warnings
 from typing import Any
 
 import numpy as np
@@ -54,6 +55,29 @@ def run_info(bag: Bag) -> dict[str, Any]:
                               f"is {raw[key]!r}",
                               "a whole number > 0" if integral else "a number > 0")
     return info
+
+
+class RunInfoMismatchWarning(UserWarning):
+    """The scenario analysed (attached or supplied) disagrees with the recorder's run info."""
+
+
+_INFO_OF_SCENARIO = {"dt": lambda s: s.timing.dt, "tuner": lambda s: s.tuner.kind,
+                     "error_form": lambda s: s.error_form, "graph": lambda s: s.graph.name,
+                     "m": lambda s: s.m}
+"""What the run info records, read from a scenario (``delta`` is checked on the stamps and
+``duration`` taken from the run info, since a run may override the file's)."""
+
+
+def check_run_info(source: str, scenario: Scenario, info: dict[str, Any]) -> None:
+    """One warning naming every run-info entry the scenario contradicts (the norms are of the
+    recorded signals and stand; gains, theta* and labels follow the scenario)."""
+    differ = [f"{key} {info[key]!r} (the scenario: {of(scenario)!r})"
+              for key, of in _INFO_OF_SCENARIO.items()
+              if key in info and info[key] != of(scenario)]
+    if differ:
+        warnings.warn(f"{source}: the recorder's run info says {', '.join(differ)}; is "
+                      f"{scenario.source} the scenario that ran?", RunInfoMismatchWarning,
+                      stacklevel=3)
 
 
 def scenario_texts(bag: Bag, scenario: str | os.PathLike[str] | None,

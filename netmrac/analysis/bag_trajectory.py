@@ -90,6 +90,8 @@ def load_run(path: str | os.PathLike[str] | Bag, scenario: str | os.PathLike[str
     info = checks.run_info(bag)
     scenario_text, graph_text, graph_origin = checks.scenario_texts(bag, scenario, graph)
     scenario = _scenario(scenario_text, graph_text, info, source)
+    if scenario is not None:
+        checks.check_run_info(source, scenario, info)
     for needed in (LEADER_R, LEADER_Y):
         if needed not in bag.topics:
             raise ConfigError(source, needed, "is not in the bag", _NETMRAC_BAG)

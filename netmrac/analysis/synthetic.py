@@ -73,7 +73,7 @@ def write_bag_from_trajectory(traj: Trajectory, scenario: Scenario,
                     synthetic=True)
     log_times = start_ns + stamps
     with BagWriter(bag_dir, compression=compression, chunk_size=chunk_size) as writer:
-        write_run_files(writer, scenario.text, scenario.graph_text, info)
+        write_run_files(writer, scenario.text_beside("graph.yaml"), scenario.graph_text, info)
         columns = [(writer.add_topic(t, CLOCK_TYPE if t == CLOCK else JOINT_STATE,
                                      offered_qos_yaml()), payloads[t], j * _TOPIC_SPACING_NS)
                    for j, t in enumerate(topics)]

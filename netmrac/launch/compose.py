@@ -129,7 +129,7 @@ def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
                                    group=group, processes=processes)
     write_params_files(scenario, params, mode=mode, window=window, timeout=timeout,
                        recorder=recorder, groups=agent_groups(scenario.m, group))
-    (params / "scenario.yaml").write_text(scenario.text)
+    (params / "scenario.yaml").write_text(scenario.text_beside("graph.yaml"))
     (params / "graph.yaml").write_text(scenario.graph_text)
     write_profile(params / PROFILE_FILENAME, localhost=network == "host")
     doc = compose_document(scenario, network=network, domain_id=domain_id, image=image,

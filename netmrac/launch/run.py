@@ -214,7 +214,7 @@ def _launch(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> Lau
 
 
 def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> LaunchResult:
-    (run_dir / "scenario.yaml").write_text(scenario.text)
+    (run_dir / "scenario.yaml").write_text(scenario.text_beside("graph.yaml"))
     (run_dir / "graph.yaml").write_text(scenario.graph_text)
     bag = run_dir / "bag"
     (run_dir / "logs").mkdir(exist_ok=True)

@@ -160,6 +160,25 @@ class Scenario:
     def m(self) -> int:
         return len(self.agents)
 
+    def text_beside(self, graph_file: str = "graph.yaml") -> str:
+        """The scenario's text with ``graph:`` naming ``graph_file``, for a folder that keeps
+        scenario.yaml and graph.yaml side by side (a run folder, compose's params/): either
+        loads from there, e.g. ``analyze --scenario runs/<run>/scenario.yaml``. The line is
+        replaced in place (comments stay); if that does not give the same mapping, the file
+        is dumped from its data."""
+        wanted = {**self.data, "graph": graph_file}
+        lines = self.text.splitlines(keepends=True)
+        at = [k for k, line in enumerate(lines) if re.match(r"graph\s*:", line)]
+        if len(at) == 1:
+            lines[at[0]] = f"graph: {graph_file}\n"
+            text = "".join(lines)
+            try:
+                if parse_yaml(text, self.source) == wanted:
+                    return text
+            except ConfigError:
+                pass
+        return yaml.safe_dump(wanted, sort_keys=False)
+
     def agent(self, agent_id: int) -> AgentSpec:
         return self.agents[agent_id - 1]
 

@@ -9,6 +9,7 @@ input sources) are one ConfigError; a cut-off run is a warning and ``complete: f
 from __future__ import annotations
 
 import json
+import re
 import shutil
 import warnings
 from pathlib import Path
@@ -19,6 +20,7 @@ import yaml
 
 import netmrac.bag
 from rosbags_convert import convert
+from netmrac.analysis.bag_checks import RunInfoMismatchWarning
 from netmrac.analysis.bag_trajectory import IncompleteRunWarning, load_run
 from netmrac.analysis.summary import analyse_bag
 from netmrac.analysis.synthetic import write_bag_from_trajectory
@@ -208,3 +210,23 @@ def test_a_cut_off_run_is_incomplete(made, tmp_path: Path) -> None:
     assert a.report["complete"] is False
     assert a.report["rounds"]["planned"] == 60 and 0 < a.report["rounds"]["recorded"] < 60
     json.dumps(a.report)
+
+
+@pytest.mark.parametrize("change, said", [
+    ({"timing": {"dt": 0.0005}}, "dt 0.001 (the scenario: 0.0005)"),
+    ({"tuner": {"kind": "ht1", "gamma": 1.0, "beta": 2.0, "mu": 0.0}},
+     "tuner 'gradient' (the scenario: 'ht1')"),
+], ids=["dt", "tuner"])
+def test_an_attached_scenario_that_contradicts_the_run_info_warns(made, tmp_path: Path, change,
+                                                                  said) -> None:
+    """The norms are of the recorded signals and stand; the warning names what disagrees."""
+    attached = netmrac.bag.open_bag(made["original"]).attachments()
+    data = yaml.safe_load(attached[SCENARIO_ATTACHMENT])
+    for section, fields in change.items():
+        data[section] = {**data[section], **fields}
+    forged = rewrite(made["original"], tmp_path / "forged", attachments={
+        SCENARIO_ATTACHMENT: yaml.safe_dump(data).encode(),
+        GRAPH_ATTACHMENT: attached[GRAPH_ATTACHMENT]})
+    with pytest.warns(RunInfoMismatchWarning, match=f"run info says {re.escape(said)}"):
+        run = load_run(forged)
+    np.testing.assert_array_equal(run.trajectory.y, load_run(made["original"]).trajectory.y)

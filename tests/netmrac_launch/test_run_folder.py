@@ -1,7 +1,11 @@
-"""Run folders are named <scenario>-<graph>-<mode>-<time>, from the graph that actually ran."""
+"""Run folders: named <scenario>-<graph>-<mode>-<time> from the graph that actually ran, and
+self-contained (scenario.yaml names the graph.yaml beside it)."""
 from __future__ import annotations
 
+import json
 from types import SimpleNamespace
+
+import yaml
 
 from netmrac.launch.run import LaunchOptions, _make_run_dir, run_folder_name
 from netmrac.model.scenario import load_scenario
@@ -41,3 +45,34 @@ def test_runs_in_the_same_second_get_a_suffix(tmp_path, monkeypatch):
     plain = _make_run_dir(SimpleNamespace(name="paper-m1", graph=SimpleNamespace(name="star-3")),
                           opts)
     assert plain.name == "paper-m1-star-3-sync-20250101-120000"
+
+
+def test_the_run_folders_scenario_names_the_graph_beside_it(tmp_path):
+    """scenario.yaml of a run folder loads from there (e.g. analyze --scenario for a bag that
+    rosbags-convert stripped), with the graph that ran; the file's comments are kept."""
+    s = load_scenario("default", graph="path_5")
+    text = s.text_beside("graph.yaml")
+    assert "graph: graph.yaml\n" in text and text.count("\n") == s.text.count("\n")
+    assert text.startswith("# ")
+    (tmp_path / "scenario.yaml").write_text(text)
+    (tmp_path / "graph.yaml").write_text(s.graph_text)
+    again = load_scenario(tmp_path / "scenario.yaml")
+    assert again.graph.name == s.graph.name and again.m == 5 and again.timing == s.timing
+    assert {**again.data, "graph": None} == {**s.data, "graph": None}
+
+
+def test_the_run_folders_scenario_is_what_ran_after_overrides(tmp_path):
+    """--duration changes the scenario, not its file: the file written is then dumped from
+    what ran (the duration of the run, not the file's)."""
+    s = load_scenario("default", duration=0.2)
+    text = s.text_beside("graph.yaml")
+    assert yaml.safe_load(text) == {**s.data, "graph": "graph.yaml"}
+    assert yaml.safe_load(text)["timing"]["duration"] == 0.2
+
+
+def test_a_graph_line_that_cannot_be_replaced_gives_a_dumped_file():
+    s = load_scenario("default")
+    flow = s.replace(text="{" + ", ".join(f"{k}: {json.dumps(v)}" for k, v in s.data.items())
+                     + "}")
+    text = flow.text_beside("graph.yaml")
+    assert yaml.safe_load(text) == {**s.data, "graph": "graph.yaml"}

@@ -37,6 +37,9 @@ def assert_run_equals_in_process(result, scenario):
     for name in ("y", "e", "u", "theta", "y_leader", "r"):
         np.testing.assert_allclose(getattr(run.trajectory, name), getattr(ref, name),
                                    rtol=1e-9, atol=1e-12, err_msg=name)
+    # the run folder is self-contained: its scenario.yaml loads with the graph.yaml beside it
+    again = simulate(load_scenario(result.run_dir / "scenario.yaml"))
+    np.testing.assert_array_equal(again.y, ref.y)
     topics = read_topics(result.bag)
     expected = run_topics(scenario.m, scenario.error_form == "laplacian")
     assert {t: info.message_count for t, info in topics.items()} == \
