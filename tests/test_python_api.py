@@ -96,7 +96,7 @@ def test_trajectory_is_keyword_only_and_frozen(short):
         traj.t = traj.t[:1]
     copy = nm.Trajectory(**{f.name: getattr(traj, f.name) for f in dataclasses.fields(traj)})
     assert copy.scenario is traj.scenario and copy.m == 5
-    assert repr(traj).startswith("<Trajectory default-star5 on star-5 (inprocess): m = 5")
+    assert repr(traj).startswith("<Trajectory default on star-5 (inprocess): m = 5")
 
 
 def test_simulate_attaches_the_scenario_and_theta_star(short):

@@ -39,9 +39,9 @@ def test_runs_in_the_same_second_get_a_suffix(tmp_path, monkeypatch):
     scenario = load_scenario("default", graph="path_5", duration=0.1)
     opts = LaunchOptions(out=tmp_path / "runs")
     made = [_make_run_dir(scenario, opts).name for _ in range(3)]
-    assert made == ["default-star5-path-5-sync-20250101-120000",
-                    "default-star5-path-5-sync-20250101-120000-2",
-                    "default-star5-path-5-sync-20250101-120000-3"]
+    assert made == ["default-path-5-sync-20250101-120000",
+                    "default-path-5-sync-20250101-120000-2",
+                    "default-path-5-sync-20250101-120000-3"]
     plain = _make_run_dir(SimpleNamespace(name="paper-m1", graph=SimpleNamespace(name="star-3")),
                           opts)
     assert plain.name == "paper-m1-star-3-sync-20250101-120000"

@@ -61,7 +61,7 @@ def test_one_bag_prints_norms_gains_and_metadata(bags) -> None:
     assert res.returncode == 0 and res.stderr == "", res.stderr
     out = res.stdout
     assert f"bag: {bag}" in out and "61 samples" in out
-    assert "default-star5 on star-5 (m = 5), sync, tuner gradient, error local" in out
+    assert "default on star-5 (m = 5), sync, tuner gradient, error local" in out
     assert "error norms" in out and "final gains theta_i" in out and "realtime" not in out
     network = next(line for line in out.splitlines() if line.startswith("network"))
     assert f"{expected['network']['l2']:.4f}" in network

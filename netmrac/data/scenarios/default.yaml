@@ -1,6 +1,6 @@
 # Small and quick: the paper's plant family on a star-like graph of m = 5 agents, T = 10 s.
 # `make run` runs this scenario; change the topology with --graph FILE.
-name: default-star5
+name: default
 graph: ../graphs/star_5.yaml
 leader: {num: [3, 3], den: [1, 5, 6]}
 reference: {kind: step, amplitude: 10.0}
