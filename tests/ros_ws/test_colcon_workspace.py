@@ -27,6 +27,7 @@ import xml.etree.ElementTree as ET
 from configparser import ConfigParser
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import netmrac
@@ -239,6 +240,27 @@ def test_installed_nodes_run_a_scenario(install: Path, tmp_path: Path, scenario_
     assert "READY agent_1" in output["agent_1"] and "READY recorder" in output["recorder"]
     trajectory = load_run(bag).trajectory
     assert len(trajectory.t) == scenario.timing.rounds + 1
+
+
+@pytest.mark.ros
+def test_the_installed_command_launches_an_experiment(install: Path, tmp_path: Path) -> None:
+    """``netmrac launch`` from lib/netmrac/, outside the checkout: its own domain, processes
+    and recorder, all from the install; the bag it writes is the in-process simulation."""
+    from netmrac.analysis.bag_trajectory import load_run
+    from netmrac.model.scenario import load_scenario
+    from netmrac.sim.network import simulate
+
+    env = sourced(install)
+    done = subprocess.run([ros2_run(env, "netmrac", "netmrac"), "launch", "paper_m1",
+                           "--duration", "0.05", "--out", str(tmp_path / "runs")], env=env,
+                          capture_output=True, text=True, timeout=180, cwd="/")
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    (run_dir,) = (tmp_path / "runs").iterdir()
+    logged = (run_dir / "logs").rglob("*")
+    assert not any("Traceback" in p.read_text(errors="replace") for p in logged if p.is_file())
+    ran = load_run(run_dir / "bag").trajectory
+    np.testing.assert_allclose(ran.y, simulate(load_scenario("paper_m1", duration=0.05)).y,
+                               rtol=1e-9, atol=1e-12)
 
 
 def test_symlink_install_runs_the_repository_files(colcon, tmp_path: Path) -> None:
