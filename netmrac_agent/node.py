@@ -30,6 +30,7 @@ from std_msgs.msg import Float64, String
 
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, run_cli
+from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (LEADER_BLOCK, READY, START, agent_batch, agent_e,
                           agent_node, agent_state, agent_y)
 from netmrac.wire.batch import BatchCodec, batch_end, batch_rounds
@@ -84,9 +85,9 @@ PARAMETERS = {
     "timing.delta": ParamDoc("communication period Delta in s, a multiple of timing.dt", 0.0),
     "timing.rounds": ParamDoc("rounds K of the run (T = K delta)", 1),
     "sync.window": ParamDoc("rounds the leader may run ahead of the recorder; sets the topics' "
-                            "queue depth", 1),
+                            "queue depth", 1, MAX_WINDOW),
     "sync.timeout": ParamDoc("s a sync agent waits for an input before failing the run, > 0",
-                             0.0),
+                             0.0, MAX_TIMEOUT),
     "impairments": ParamDoc("none, or the scenario's impairments section as JSON text"),
     "sync.y_readers": ParamDoc("subscriptions /agent_<i>/y must have before time starts, when "
                                "agents share processes (default: one per listener)", 0),

@@ -21,6 +21,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Int64, String
 
+from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import CLOCK, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY, START
 from netmrac.wire.batch import BatchCodec, ClockCodec, batch_end, batch_rounds
 from netmrac.wire.codec import SampleCodec
@@ -56,9 +57,10 @@ PARAMETERS = {
     "timing.rounds": ParamDoc("rounds K of the run (T = K delta)", 1),
     "r_subscribers": ParamDoc("subscribers the leader's r must have before time starts", 0),
     "y_subscribers": ParamDoc("subscribers the leader's y_l must have before time starts", 0),
-    "sync.window": ParamDoc("rounds the leader may run ahead of the recorder's progress", 1),
+    "sync.window": ParamDoc("rounds the leader may run ahead of the recorder's progress", 1,
+                            MAX_WINDOW),
     "sync.timeout": ParamDoc("s; the leader fails the run after twice this without progress, "
-                             "> 0", 0.0),
+                             "> 0", 0.0, MAX_TIMEOUT),
 }
 """The descriptors ``ros2 param describe leader NAME`` shows (ranges: the validators')."""
 

@@ -31,6 +31,7 @@ from std_msgs.msg import Int64, String
 
 from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import read_input_text
+from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (CLOCK, JOINT_STATE, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY,
                           agent_batch, agent_e, agent_state, agent_y,
                           is_coupling_topic)
@@ -57,9 +58,10 @@ PARAMETERS = {
                              0.0),
     "timing.rounds": ParamDoc("rounds K of the run", 1),
     "mode": ParamDoc("sync (progress on /netmrac/progress paces the leader) | realtime"),
-    "sync.window": ParamDoc("rounds the leader may run ahead of the recorder", 1),
+    "sync.window": ParamDoc("rounds the leader may run ahead of the recorder", 1,
+                            MAX_WINDOW),
     "sync.timeout": ParamDoc("s a round may stay incomplete before the recorder fails, > 0",
-                             0.0),
+                             0.0, MAX_TIMEOUT),
     "run.scenario_file": ParamDoc("absolute path of the scenario file attached to the bag"),
     "run.graph_file": ParamDoc("absolute path of the graph file attached to the bag"),
     "run.info_json": ParamDoc("the run's metadata as JSON text (attached to the bag)"),

@@ -23,6 +23,7 @@ from runtime_helpers import write_case
 from netmrac.launch import child_environment, reserve_domain
 from netmrac.launch.params_files import recorder_parameters, write_params_files
 from netmrac.model.scenario import load_scenario
+from netmrac.model.defaults import MAX_WINDOW
 
 pytestmark = [pytest.mark.ros, pytest.mark.system]
 
@@ -137,7 +138,7 @@ def test_descriptors_read_back_through_the_describe_parameters_service(tmp_path)
         assert got[name]["read_only"] is True and got[name]["description"], got[name]
     assert got["tuner.gamma"]["float_range"] == [[0.0, sys.float_info.max]]
     assert got["leader_weight"]["float_range"] == [[0.0, 1.0]]
-    assert got["sync.window"]["int_range"] == [[1, 2 ** 63 - 1]]
+    assert got["sync.window"]["int_range"] == [[1, MAX_WINDOW]]       # the validator's bounds
     assert got["plant.den"]["float_range"] == got["mode"]["int_range"] == []
     assert "Eq. 1" in got["plant.den"]["description"] or "W_i" in got["plant.den"]["description"]
     (sim_ok, sim_reason), (gamma_ok, gamma_reason) = got["set"]
