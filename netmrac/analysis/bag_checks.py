@@ -11,7 +11,6 @@ one :class:`~netmrac.base.errors.ConfigError` line.
 """
 from __future__ import annotations
 
-import json
 import os
 import re
 import warnings
@@ -21,8 +20,10 @@ import numpy as np
 
 from netmrac.bag.reader import Bag
 from netmrac.bag.run_files import GRAPH_ATTACHMENT, RUN_INFO_METADATA, SCENARIO_ATTACHMENT
-from netmrac.base.errors import ConfigError
-from netmrac.graph.graph import read_graph_file
+from netmrac.base.errors import ConfigError, quote
+from netmrac.base.yamlfile import parse_json
+from netmrac.graph.graph import MAX_AGENTS, read_graph_file
+from netmrac.model.defaults import MAX_ROUNDS
 from netmrac.model import shipped
 from netmrac.model.scenario import Scenario, load_scenario
 
@@ -32,6 +33,9 @@ E_REL_TOL = 1e-9
 reproduce it exactly; a wrong weight moves it by the order of the outputs)."""
 _NUMERIC_INFO = ("delta", "duration", "dt")
 _SUPPLY = "--scenario FILE [--graph FILE] naming what the run ran"
+
+
+_INFO_CAPS = {"rounds": MAX_ROUNDS, "m": MAX_AGENTS}
 
 
 def run_info(bag: Bag) -> dict[str, Any]:
@@ -48,12 +52,13 @@ def run_info(bag: Bag) -> dict[str, Any]:
         if key not in info:
             continue
         value = info[key]
-        integral = key in ("rounds", "m")
+        integral, cap = key in ("rounds", "m"), _INFO_CAPS.get(key)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not (
-                np.isfinite(value) and value > 0 and (not integral or float(value).is_integer())):
+                np.isfinite(value) and value > 0 and (not integral or float(value).is_integer())
+                and (cap is None or value <= cap)):
             raise ConfigError(str(bag.source), f"metadata {RUN_INFO_METADATA}.{key}",
-                              f"is {raw[key]!r}",
-                              "a whole number > 0" if integral else "a number > 0")
+                              f"is {quote(raw[key])}",
+                              (f"a whole number in 1..{cap}" if integral else "a number > 0"))
     return info
 
 
@@ -218,7 +223,8 @@ def coverage(last_round: int, planned: int) -> dict[str, Any]:
 
 
 def _json(text: str) -> Any:
+    """A run-info value decoded from JSON; the text itself if it is not sound JSON."""
     try:
-        return json.loads(text)
-    except (TypeError, ValueError):
+        return parse_json(text, "run info") if isinstance(text, str) else text
+    except ConfigError:
         return text

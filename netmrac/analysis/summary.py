@@ -26,10 +26,12 @@ from netmrac.model.scenario import Scenario
 from netmrac.sim.report import NORM_KEYS, describe, format_rows, norms_report
 from netmrac.sim.trajectory import Trajectory
 
+from netmrac.analysis.bag_checks import RunInfoMismatchWarning
 from netmrac.analysis.bag_trajectory import IncompleteRunWarning, load_run
 
 FORMATS = ("text", "md", "csv")
-READ_WARNINGS = (TruncatedBagWarning, BagContentWarning, IncompleteRunWarning)
+READ_WARNINGS = (TruncatedBagWarning, BagContentWarning, IncompleteRunWarning,
+                 RunInfoMismatchWarning)
 """What reading a bag may warn about; :func:`analyse_bag` collects these."""
 Cell = str | int | float | None
 Table = tuple[list[str], list[list[Cell]]]

@@ -18,6 +18,9 @@ from dataclasses import asdict, dataclass
 
 from netmrac.bag.reader import Bag, open_bag
 from netmrac.bag.writer import BagWriter
+from netmrac.base.errors import ConfigError
+from netmrac.model.defaults import MAX_ROUNDS
+from netmrac.base.yamlfile import parse_json
 
 END_ATTACHMENT = "netmrac-end.json"
 JSON_MEDIA_TYPE = "application/json"
@@ -79,8 +82,11 @@ def read_end_record(path: str | os.PathLike[str] | Bag) -> EndRecord | None:
     if data is None:
         return None
     try:
-        raw = json.loads(data.decode("utf-8"))
-        return EndRecord(str(raw["reason"]), int(raw["round"]), int(raw["planned_rounds"]),
-                         bool(raw["complete"]))
-    except (ValueError, KeyError, TypeError, UnicodeDecodeError):
+        raw = parse_json(data.decode("utf-8"), END_ATTACHMENT)
+        record = EndRecord(str(raw["reason"])[:200], int(raw["round"]),
+                           int(raw["planned_rounds"]), bool(raw["complete"]))
+        if not 0 <= record.round <= MAX_ROUNDS or not 0 < record.planned_rounds <= MAX_ROUNDS:
+            return None               # not what a recorder writes: no record to report
+        return record
+    except (ConfigError, ValueError, KeyError, TypeError, OverflowError, UnicodeDecodeError):
         return None

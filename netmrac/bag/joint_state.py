@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from netmrac.bag.errors import BagContentWarning, warn
+from netmrac.base.errors import ConfigError
 from netmrac.wire.cdr import _BODY, _Layout, _layout, canonical_cdr  # noqa: F401  (re-exported)
 
 JOINT_STATE_TYPE = "sensor_msgs/msg/JointState"
@@ -112,7 +113,16 @@ def _decode_each(log_time_ns: np.ndarray, payloads: list[bytes], where: str) -> 
     from rclpy.serialization import deserialize_message
     from sensor_msgs.msg import JointState
 
-    messages = [deserialize_message(p, JointState) for p in payloads]
+    messages = []
+    for i, payload in enumerate(payloads):
+        try:                 # walked here first: rmw would print its complaint to stderr
+            if _layout(payload) is None:
+                raise ValueError("not a plain-CDR JointState")
+            messages.append(deserialize_message(payload, JointState))
+        except Exception:  # noqa: BLE001 - rmw's error for any bytes that are not the type
+            raise ConfigError(where, "", f"message {i + 1} (logged at {int(log_time_ns[i])} ns, "
+                              f"{len(payload)} bytes) is not a CDR JointState",
+                              "a bag whose messages are what their topic's type says") from None
     first = messages[0]
     names = tuple(first.name)
     frame_id = first.header.frame_id

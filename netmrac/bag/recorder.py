@@ -31,6 +31,7 @@ from std_msgs.msg import Int64, String
 
 from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import read_input_text
+from netmrac.base.yamlfile import parse_json
 from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (CLOCK, JOINT_STATE, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY,
                           agent_batch, agent_e, agent_state, agent_y,
@@ -328,8 +329,9 @@ def _marker_run_id(marker: Path) -> str | None:
     try:
         if not stat.S_ISREG(os.fstat(fd).st_mode):
             return None
-        return str(json.loads(os.read(fd, 4096).decode("utf-8")).get("run_id")) or None
-    except (OSError, ValueError, AttributeError):
+        return str(parse_json(os.read(fd, 4096).decode("utf-8"), str(marker))
+                   .get("run_id")) or None
+    except (OSError, ValueError, AttributeError, ConfigError):
         return None
     finally:
         os.close(fd)

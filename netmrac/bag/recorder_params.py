@@ -11,12 +11,12 @@
 """
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
 from netmrac.base.errors import ConfigError
+from netmrac.base.yamlfile import parse_json
 from netmrac.model.defaults import MODES
 from netmrac.model.params import ParamReader
 from netmrac.model.validate import (check_name_list, check_round_length, check_rounds,
@@ -60,10 +60,8 @@ def recorder_config(params: Mapping[str, Any],
             raise ConfigError(source, key, f"is {value!r}",
                               "a directory path" if key == "bag.path" else "text")
         text[key] = value
-    try:
-        info = json.loads(text["run.info_json"] or "{}")
-    except ValueError:
-        info = None
+    info = parse_json(text["run.info_json"] or "{}", source, "run.info_json",
+                      "a JSON object as text")
     if not isinstance(info, dict):
         raise ConfigError(source, "run.info_json", f"is {text['run.info_json']!r}",
                           "a JSON object as text")

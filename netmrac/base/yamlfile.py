@@ -11,6 +11,7 @@ laughs" alias bomb is refused before it is built), and messages quote values thr
 """
 from __future__ import annotations
 
+import json
 import math
 import re
 import sys
@@ -51,18 +52,25 @@ class _StrictLoader(yaml.SafeLoader):
 
 
 def _check_expansion(root: yaml.Node) -> None:
-    """Refuse a document whose aliases expand to more than :data:`MAX_ALIAS_VALUES` extra values."""
+    """Refuse a document whose aliases expand to more than :data:`MAX_ALIAS_VALUES` extra
+    values, or refer to a node that contains them (``&a [*a]``: a recursive document)."""
     expanded: dict[int, int] = {}
     distinct: set[int] = set()
+    entered: set[int] = set()          # nodes whose subtree is being walked: the current path
     stack: list[tuple[yaml.Node, bool]] = [(root, False)]
     while stack:                       # post-order walk of the node graph, each node once
         node, done = stack.pop()
         if id(node) in expanded:
             continue
+        if not done and id(node) in entered:
+            raise yaml.composer.ComposerError(
+                None, None, "an alias refers to a node that contains it (a recursive "
+                "document)", node.start_mark)
         children = [] if isinstance(node, yaml.ScalarNode) else (
             [n for pair in node.value for n in pair] if isinstance(node, yaml.MappingNode)
             else list(node.value))
         if done or not children:
+            entered.discard(id(node))
             distinct.add(id(node))
             expanded[id(node)] = 1 + sum(expanded.get(id(c), 1) for c in children)
             if expanded[id(node)] - len(distinct) > MAX_ALIAS_VALUES:
@@ -70,6 +78,7 @@ def _check_expansion(root: yaml.Node) -> None:
                     None, None, f"its aliases expand to more than {MAX_ALIAS_VALUES} values",
                     node.start_mark)
             continue
+        entered.add(id(node))
         stack.append((node, True))
         stack.extend((c, False) for c in children if id(c) not in expanded)
 
@@ -92,6 +101,42 @@ def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool
 
 
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def _construct_int(loader: _StrictLoader, node: yaml.ScalarNode) -> int:
+    """An integer, or one YAML error for one too long to convert (Python's 4300 digits)."""
+    try:
+        return yaml.constructor.SafeConstructor.construct_yaml_int(loader, node)
+    except ValueError:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"an integer of {len(node.value)} characters is too long to read "
+            f"(at most {sys.get_int_max_str_digits()} digits)", node.start_mark) from None
+
+
+def _construct_str(loader: _StrictLoader, node: yaml.ScalarNode) -> str:
+    """A string, or one YAML error if an escape made it hold a control character or a lone
+    surrogate (neither is text a file name, a node name or a terminal line can carry)."""
+    value = loader.construct_scalar(node)
+    bad = bad_character(value)
+    if bad is not None:
+        raise yaml.constructor.ConstructorError(
+            None, None, f"a string holds {bad}", node.start_mark)
+    return value
+
+
+def bad_character(text: str) -> str | None:
+    """What ``text`` holds that is not printable text (a control character other than tab,
+    newline and carriage return, or a lone surrogate), for a message; None if nothing."""
+    for ch in text:
+        code = ord(ch)
+        if (code < 32 and ch not in "\t\n\r") or 127 <= code < 160 or 0xD800 <= code <= 0xDFFF:
+            kind = "a lone surrogate" if code >= 0xD800 else "the control character"
+            return f"{kind} U+{code:04X}"
+    return None
+
+
+_StrictLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
+_StrictLoader.add_constructor("tag:yaml.org,2002:str", _construct_str)
 # YAML 1.1 reads 1e-3 (no dot) as text; users write it as a number, so resolve it as one.
 _StrictLoader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
@@ -116,6 +161,33 @@ def parse_yaml(text: str, source: str) -> Any:
     except RecursionError:           # a construction path deeper than the nesting check saw
         raise ConfigError(source, "", "nests too deeply to be read",
                           f"YAML nested at most {MAX_NESTING} levels") from None
+
+
+def parse_json(text: str, source: str, field: str = "", allowed: str = "JSON text") -> Any:
+    """Parse JSON text (a params value, a bag's metadata or attachment) with the bounds of
+    :func:`parse_yaml`: nesting too deep for the parser, bad syntax, or a string holding a
+    control character or a lone surrogate (``"\\ud800"``) is one ConfigError line."""
+    try:
+        data = json.loads(text)
+    except RecursionError:
+        raise ConfigError(source, field, "nests too deeply to be read",
+                          f"JSON nested at most {MAX_NESTING} levels") from None
+    except ValueError as exc:
+        raise ConfigError(source, field, f"is not JSON ({str(exc)[:80]})", allowed) from None
+    stack, seen = [(data, 0)], 0
+    while stack:
+        value, depth = stack.pop()
+        seen += 1
+        if depth > MAX_NESTING:
+            raise ConfigError(source, field, f"nests deeper than {MAX_NESTING} levels",
+                              f"JSON nested at most {MAX_NESTING} levels")
+        if isinstance(value, str) and (bad := bad_character(value)) is not None:
+            raise ConfigError(source, field, f"holds {bad}", "printable text")
+        if isinstance(value, dict):
+            stack.extend((v, depth + 1) for pair in value.items() for v in pair)
+        elif isinstance(value, list):
+            stack.extend((v, depth + 1) for v in value)
+    return data
 
 
 def read_yaml(path: str | Path, what: str) -> tuple[Any, str]:

@@ -49,19 +49,19 @@ from contextlib import ExitStack
 from dataclasses import dataclass, field
 from typing import Any
 
-import yaml
 
 from netmrac.bag import Bag, RawMessage, open_bag
 from netmrac.bag.run_files import RUN_INFO_METADATA
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, RunError, quote, run_cli
-from netmrac.base.yamlfile import check_number
+from netmrac.base.yamlfile import check_number, parse_yaml
 from netmrac.model.defaults import MAX_TIMEOUT
 from netmrac.wire import CLOCK, JOINT_STATE
 from netmrac.wire.codec import split_ns, stamp_ns
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 STAMPED_TYPES = (JOINT_STATE, CLOCK_TYPE)
+STAMP_END = 12          # encapsulation (4 bytes) + sec, nanosec: the bytes a stamp needs
 """Types whose serialized bytes 4..12 are a time (``header.stamp`` / ``clock``)."""
 TIMELINES = ("auto", "sim", "wall")
 ACK_TIMEOUT = 5.0       # s to wait for the last messages to be acknowledged
@@ -120,10 +120,9 @@ def qos_from_offered(text: str, source: str = "offered_qos_profiles"):
     from rclpy.qos import QoSProfile
 
     try:
-        profiles = yaml.safe_load(text) if text else None
-    except yaml.YAMLError as exc:
-        raise ConfigError(source, "", f"is not YAML ({exc})".replace("\n", " "),
-                          "rosbag2 offered_qos_profiles") from None
+        profiles = parse_yaml(text, source) if text else None
+    except ConfigError as exc:
+        raise ConfigError(source, "", exc.problem, "rosbag2 offered_qos_profiles") from None
     if not profiles:
         return QoSProfile(depth=UNKNOWN_DEPTH)
     if not isinstance(profiles, list) or not all(isinstance(p, dict) for p in profiles):
@@ -267,8 +266,15 @@ def _timeline(bag: Bag, topics: list[str], asked: str) -> str:
 
 
 def _stamp_of(message: RawMessage) -> int | None:
-    """The header stamp (ns) of a stamped type, else None."""
-    return stamp_ns(message.data) if message.msg_type in STAMPED_TYPES else None
+    """The header stamp (ns) of a stamped type, else None; a stamped type too short to hold
+    one is a ConfigError naming the topic."""
+    if message.msg_type not in STAMPED_TYPES:
+        return None
+    if len(message.data) < STAMP_END:
+        raise ConfigError(message.topic, "", f"a {message.msg_type} message of "
+                          f"{len(message.data)} bytes holds no stamp",
+                          "a bag whose messages are what their topic's type says")
+    return stamp_ns(message.data)
 
 
 def stamp_lag(messages: Iterable[RawMessage]) -> int:
@@ -388,7 +394,15 @@ class Player:
             if self.clock_pub is not None and stamp is not None and stamp > clock_ns:
                 clock_ns = stamp
                 self.clock_pub.publish(_CDR_LE + _TIME.pack(*split_ns(stamp)))
-            self.publishers[topic].publish(data)
+            try:
+                self.publishers[topic].publish(data)
+            except Terminated:
+                raise
+            except Exception:  # noqa: BLE001 - rclpy's RCLError for bytes rmw refuses
+                raise ConfigError(str(self.bag.source), topic, f"message {self.published + 1} "
+                                  f"of the replay ({len(data)} bytes) cannot be published: "
+                                  f"not a CDR {_type}", "a bag whose messages are what their "
+                                  "topic's type says") from None
             self.published += 1
 
     def _messages(self) -> Iterator[RawMessage]:

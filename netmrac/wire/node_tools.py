@@ -13,6 +13,7 @@ from typing import Callable, Iterable, Mapping
 
 from netmrac.base.errors import ConfigError, NetmracError, quote
 from netmrac.base.files import read_input_text
+from netmrac.base.yamlfile import parse_yaml
 from netmrac.wire.codec import _STAMP, TAIL
 
 
@@ -425,12 +426,10 @@ def _build_nodes(make_nodes: Callable[[], list], argv) -> list:
 
 def _untyped_parameter(argv) -> str | None:
     """The first ``ros__parameters`` key of the params files in ``argv`` that is [] or null."""
-    import yaml
-
     for path in params_files(argv):
         try:
-            data = yaml.safe_load(read_input_text(path, "params"))
-        except (NetmracError, yaml.YAMLError):
+            data = parse_yaml(read_input_text(path, "params"), path)
+        except NetmracError:
             continue
         for section in (data or {}).values() if isinstance(data, dict) else ():
             params = section.get("ros__parameters", {}) if isinstance(section, dict) else {}

@@ -168,7 +168,7 @@
 - case: hostile-scenario-graph-nul-byte
   cli: simulate
   argv: [scenario_graph_nul.yaml]
-  expect: [scenario_graph_nul.yaml, graph, does not exist]
+  expect: [scenario_graph_nul.yaml, a string holds the control character U+0000]
 - case: hostile-recorder-bag-path-relative
   cli: recorder
   argv: [--ros-args, --params-file, params_recorder_foreign_dir.yaml]

@@ -65,7 +65,8 @@ def test_qos_of_other_recorders_and_merged_bags() -> None:
 
 @pytest.mark.parametrize("text, phrase", [
     ("- {reliability: sometimes}", "reliability: is 'sometimes'"),
-    ("[: nope", "is not YAML"),
+    ("[: nope", "is not valid YAML"),
+    ("&a [*a]", "a recursive document"),
     ("just text", "is not a list of QoS profiles"),
 ])
 def test_bad_qos_is_a_config_error(text: str, phrase: str) -> None:
