@@ -29,7 +29,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String
 
 from netmrac.base.cli import ArgumentParser
-from netmrac.base.errors import ConfigError, run_cli
+from netmrac.base.errors import ConfigError, quote, run_cli
 from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (LEADER_BLOCK, READY, START, agent_batch, agent_e,
                           agent_node, agent_state, agent_y)
@@ -47,7 +47,7 @@ from netmrac.agent.core import AgentCore, sample_names
 from netmrac.agent.group_driver import GroupDriver, diverged, grouped_stepping
 from netmrac.agent.impairments import agent_links
 from netmrac.agent.params import agent_config
-from netmrac.graph.graph import LEADER
+from netmrac.graph.graph import LEADER, MAX_AGENTS
 from netmrac.model.impairments import LEADER_OUTPUT, REFERENCE, Input
 
 START_TIMEOUT = 60.0   # s to get every publisher/subscription matched
@@ -486,14 +486,24 @@ class AgentNode(Node):
 def parse_ids(text: str) -> list[int]:
     """'3' -> [3]; '1-4' -> [1, 2, 3, 4]; '1,3,5-6' -> [1, 3, 5, 6]."""
     ids: list[int] = []
-    try:
-        for part in text.split(","):
-            lo, _, hi = part.partition("-")
-            ids += list(range(int(lo), int(hi or lo) + 1))
-    except ValueError:
-        raise ConfigError("--agents", "", f"is {text!r}", "ids like 3, 1-4 or 1,3,5-6") from None
-    if not ids or min(ids) < 1:
-        raise ConfigError("--agents", "", f"is {text!r}", "agent ids >= 1")
+    for part in text.split(","):
+        lo, _, hi = part.partition("-")
+        try:
+            low, high = int(lo), int(hi or lo)
+        except ValueError:
+            raise ConfigError("--agents", "", f"is {quote(text)}",
+                              "ids like 3, 1-4 or 1,3,5-6") from None
+        if not 1 <= low <= high <= MAX_AGENTS:         # checked before any list is built
+            raise ConfigError("--agents", "", f"is {quote(text)}",
+                              f"agent ids in 1..{MAX_AGENTS}, ranges low-high")
+        ids += range(low, high + 1)
+        if len(ids) > MAX_AGENTS:
+            raise ConfigError("--agents", "", f"names more than {MAX_AGENTS} agents",
+                              f"at most {MAX_AGENTS} agents (MAX_AGENTS)")
+    twice = sorted({i for i in ids if ids.count(i) > 1})
+    if twice:
+        raise ConfigError("--agents", "", f"names agent {twice[0]} more than once",
+                          "each agent id once")
     return ids
 
 

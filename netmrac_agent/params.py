@@ -28,6 +28,7 @@ from netmrac.base.errors import ConfigError
 from netmrac.model.defaults import (DEFAULT_TIMEOUT, DEFAULT_WINDOW, ERROR_FORMS, FILTER_INPUTS,
                                     MODES)
 from netmrac.model.impairments import Impairments
+from netmrac.graph.graph import MAX_AGENTS
 from netmrac.model.params import ParamReader
 from netmrac.model.scenario import parse_impairments
 from netmrac.model.validate import (check_timeout, check_window,
@@ -151,7 +152,7 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
                      doc="netmrac.agent/params.py")
     get, num, integer, choice, items = rd.get, rd.num, rd.integer, rd.choice, rd.list
 
-    agent_id, m = integer("agent_id", 1), integer("m", 1)
+    agent_id, m = integer("agent_id", 1, MAX_AGENTS), integer("m", 1, MAX_AGENTS)
     if node_id is not None and agent_id != node_id:
         raise ConfigError(source, "agent_id", f"is {agent_id}", f"{node_id} (the node's own id)")
     if agent_id > m:

@@ -18,10 +18,11 @@ from dataclasses import dataclass
 from typing import Any, Mapping
 
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW, MODES
+from netmrac.graph.graph import MAX_AGENTS
 from netmrac.model.params import ParamReader
 from netmrac.model.reference import Reference
 from netmrac.model.transfer import TransferFunction
-from netmrac.model.validate import (check_timeout, check_window,
+from netmrac.model.validate import (NODE_NAME, check_timeout, check_window,
                                     TimedConfig, Timing, check_name_list, check_reference,
                                     check_reference_sampling, check_rk4_step, check_timing,
                                     check_transfer_function)
@@ -127,8 +128,8 @@ def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader
                              component_field=lambda k, key: f"reference.{plural[key]}[{k}]")
     return LeaderConfig(mode=mode, tf=tf, reference=ref, timing=timing,
                         ready_nodes=check_name_list(rd.list("ready_nodes"), source, "ready_nodes",
-                                                    allowed="node names"),
-                        r_subscribers=integer("r_subscribers", 0),
-                        y_subscribers=integer("y_subscribers", 0),
+                                                    allowed="node names", pattern=NODE_NAME),
+                        r_subscribers=integer("r_subscribers", 0, MAX_AGENTS + 1),
+                        y_subscribers=integer("y_subscribers", 0, MAX_AGENTS + 1),
                         window=check_window(integer("sync.window", 1), source, "sync.window"),
                         timeout=check_timeout(get("sync.timeout"), source, "sync.timeout"))

@@ -19,7 +19,7 @@ from netmrac.base.errors import ConfigError
 from netmrac.base.yamlfile import parse_json
 from netmrac.model.defaults import MODES
 from netmrac.model.params import ParamReader
-from netmrac.model.validate import (check_name_list, check_round_length, check_rounds,
+from netmrac.model.validate import (TOPIC_NAME, check_name_list, check_round_length, check_rounds,
                                     check_timeout, check_window)
 
 REQUIRED = ("bag.path", "topics", "timing.delta", "timing.rounds", "mode", "sync.window",
@@ -68,7 +68,7 @@ def recorder_config(params: Mapping[str, Any],
     return RecorderConfig(
         bag_path=Path(text["bag.path"]),
         topics=check_name_list(rd.list("topics"), source, "topics", min_len=1,
-                               allowed="topic names"),
+                               allowed="topic names", pattern=TOPIC_NAME),
         mode=rd.choice("mode", MODES),
         delta=check_round_length(rd.get("timing.delta"), source, "timing.delta"),
         rounds=check_rounds(rd.get("timing.rounds"), source, "timing.rounds"),

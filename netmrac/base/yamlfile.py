@@ -57,11 +57,14 @@ def _check_expansion(root: yaml.Node) -> None:
     expanded: dict[int, int] = {}
     distinct: set[int] = set()
     entered: set[int] = set()          # nodes whose subtree is being walked: the current path
-    stack: list[tuple[yaml.Node, bool]] = [(root, False)]
+    stack: list[tuple[yaml.Node, bool, int]] = [(root, False, 1)]
     while stack:                       # post-order walk of the node graph, each node once
-        node, done = stack.pop()
+        node, done, depth = stack.pop()
         if id(node) in expanded:
             continue
+        if depth > MAX_NESTING:        # the C parser's own limit is 1000 levels
+            raise yaml.composer.ComposerError(
+                None, None, f"nests deeper than {MAX_NESTING} levels", node.start_mark)
         if not done and id(node) in entered:
             raise yaml.composer.ComposerError(
                 None, None, "an alias refers to a node that contains it (a recursive "
@@ -79,8 +82,8 @@ def _check_expansion(root: yaml.Node) -> None:
                     node.start_mark)
             continue
         entered.add(id(node))
-        stack.append((node, True))
-        stack.extend((c, False) for c in children if id(c) not in expanded)
+        stack.append((node, True, depth))
+        stack.extend((c, False, depth + 1) for c in children if id(c) not in expanded)
 
 
 def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
@@ -98,9 +101,6 @@ def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool
                 None, None, f"duplicate key {quote(key)}", key_node.start_mark)
         mapping[key] = loader.construct_object(value_node, deep=deep)
     return mapping
-
-
-_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 
 
 def _construct_int(loader: _StrictLoader, node: yaml.ScalarNode) -> int:
@@ -124,24 +124,38 @@ def _construct_str(loader: _StrictLoader, node: yaml.ScalarNode) -> str:
     return value
 
 
+_NOT_TEXT = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\x7f-\x9f\ud800-\udfff]")
+
+
 def bad_character(text: str) -> str | None:
     """What ``text`` holds that is not printable text (a control character other than tab,
     newline and carriage return, or a lone surrogate), for a message; None if nothing."""
-    for ch in text:
-        code = ord(ch)
-        if (code < 32 and ch not in "\t\n\r") or 127 <= code < 160 or 0xD800 <= code <= 0xDFFF:
-            kind = "a lone surrogate" if code >= 0xD800 else "the control character"
-            return f"{kind} U+{code:04X}"
-    return None
+    found = _NOT_TEXT.search(text)
+    if found is None:
+        return None
+    code = ord(found.group())
+    kind = "a lone surrogate" if code >= 0xD800 else "the control character"
+    return f"{kind} U+{code:04X}"
 
 
-_StrictLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
-_StrictLoader.add_constructor("tag:yaml.org,2002:str", _construct_str)
-# YAML 1.1 reads 1e-3 (no dot) as text; users write it as a number, so resolve it as one.
-_StrictLoader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
-    list("-+0123456789"))
+class _StrictCLoader(yaml.CSafeLoader if yaml.__with_libyaml__ else yaml.SafeLoader):
+    """The same strict loader on LibYAML's C parser (about 10x faster on a large file; its
+    own nesting limit is 1000 levels, and :func:`_check_expansion` applies MAX_NESTING)."""
+
+    def construct_document(self, node):  # noqa: ANN001
+        _check_expansion(node)
+        return super().construct_document(node)
+
+
+for _loader in (_StrictLoader, _StrictCLoader):
+    _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+    _loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
+    _loader.add_constructor("tag:yaml.org,2002:str", _construct_str)
+    # YAML 1.1 reads 1e-3 (no dot) as text; users write it as a number, so resolve it as one.
+    _loader.add_implicit_resolver(
+        "tag:yaml.org,2002:float",
+        re.compile(r"^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$"),
+        list("-+0123456789"))
 
 
 def parse_yaml(text: str, source: str) -> Any:
@@ -151,11 +165,13 @@ def parse_yaml(text: str, source: str) -> Any:
     expanding to more than :data:`MAX_ALIAS_VALUES` values.
     """
     try:
-        return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - SafeLoader subclass
+        return yaml.load(text, Loader=_StrictCLoader)  # noqa: S506 - SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f"line {mark.line + 1}, column {mark.column + 1}" if mark else "?"
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        if "maximum nesting depth" in problem:         # LibYAML's limit, deeper than ours
+            problem = f"nests deeper than {MAX_NESTING} levels"
         raise ConfigError(source, "", f"is not valid YAML at {where}: {problem}",
                           "a YAML mapping without duplicate keys") from None
     except RecursionError:           # a construction path deeper than the nesting check saw

@@ -16,7 +16,7 @@ from typing import Any
 
 import yaml
 
-from netmrac.base.errors import ConfigError
+from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import check_output_dir, check_output_file
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
 from netmrac.model.scenario import Scenario
@@ -56,6 +56,14 @@ def project_name(text: str) -> str:
     """A compose project name (lower-case letters, digits, '-' and '_') from a scenario name."""
     name = re.sub(r"[^a-z0-9_-]+", "-", text.lower()).strip("-_")
     return f"netmrac-{name}" if name else "netmrac"
+
+
+MAX_ID = 2 ** 32 - 2
+"""Largest UID/GID Linux accepts (2^32 - 1 is the "no id" value)."""
+IMAGE_NAME = re.compile(r"[a-z0-9]+(?:[._-][a-z0-9]+)*(?::[0-9]+)?"
+                        r"(?:/[a-z0-9]+(?:[._-][a-z0-9]+)*)*(?::[A-Za-z0-9_][A-Za-z0-9_.-]{0,127})?"
+                        r"(?:@sha256:[0-9a-f]{64})?")
+"""A Docker image reference (the distribution spec's grammar, without upper-case hosts)."""
 
 
 def compose_document(scenario: Scenario, *, network: str, domain_id: int, image: str,
@@ -106,8 +114,13 @@ def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
                           f"an integer in 0..{MAX_DOMAIN_ID}")
     if group < 0:
         raise ConfigError("--group", "", f"is {group}", "K >= 1, or 0 for one per agent")
-    if user is not None and not re.fullmatch(r"\d+(:\d+)?", user):
-        raise ConfigError("--user", "", f"is {user!r}", "UID or UID:GID, e.g. 1000:1000")
+    if user is not None and not (re.fullmatch(r"\d{1,10}(:\d{1,10})?", user) and all(
+            int(part) <= MAX_ID for part in user.split(":"))):
+        raise ConfigError("--user", "", f"is {quote(user)}",
+                          f"UID or UID:GID in 0..{MAX_ID}, e.g. 1000:1000")
+    if not IMAGE_NAME.fullmatch(image):
+        raise ConfigError("--image", "", f"is {quote(image)}",
+                          "a Docker image reference: [registry/]name[:tag], lower-case name")
     processes = len(agent_groups(scenario.m, group)) + 2
     if network == "host" and processes > MAX_PARTICIPANTS_LIMIT:
         raise ConfigError("--group", "", f"{processes} containers exceed the "

@@ -67,6 +67,7 @@ TIMELINES = ("auto", "sim", "wall")
 ACK_TIMEOUT = 5.0       # s to wait for the last messages to be acknowledged
 POLL = 0.05             # s between subscriber-count checks
 SETTLE_S = 0.5          # s for the subscribers to match the publishers back (see below)
+MAX_WAIT_COUNT = 1000  # subscribers per topic: more participants than a domain can hold
 DISCOVERY_S = 1.0       # s at least for the participants on the domain to find the player
 DISCOVERY_MAX_S = 10.0  # s at most for a known subscription to match a publisher
 UNKNOWN_DEPTH = 1000
@@ -561,9 +562,9 @@ def _wait_request(words: list[str] | None) -> tuple[list[str] | None, int]:
         except ValueError:
             topics.append(word if word.startswith("/") else f"/{word}")
             continue
-        if number < 0:
-            raise ConfigError("--wait-subscribers", "", f"is {number}",
-                              "N >= 0 subscribers and/or topic names")
+        if not 0 <= number <= MAX_WAIT_COUNT:
+            raise ConfigError("--wait-subscribers", "", f"is {quote(word)}",
+                              f"N in 0..{MAX_WAIT_COUNT} subscribers and/or topic names")
         count = number
     if count == 0 and not topics:
         return None, 1                         # `--wait-subscribers 0`: do not wait

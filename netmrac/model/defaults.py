@@ -21,6 +21,7 @@ DEFAULT_TIMEOUT = 10.0    # s a sync node waits for a neighbour before failing t
 MAX_WINDOW = 4096         # rounds: the QoS depth 4 * window + 16 stays far inside Fast DDS's limits
 MAX_TIMEOUT = 86400.0     # s (a day): a longer wait is a mistake, not a setting
 DIVERGENCE_BOUND = 1e8    # |state| beyond this (or NaN/inf) ends a run as diverged (nodes, simulator)
+MAX_GAIN = 1e6            # tuner gains gamma, beta, mu: a larger one overflows the first RK4 step
 MAX_SIGNAL = 1e6          # |level| of a reference, disturbance or initial state or gain: a larger
                           # one puts the run past DIVERGENCE_BOUND at once, whatever the tuner
 RK4_REAL_LIMIT = 2.785    # |lambda dt| up to which RK4 damps a real stable pole (2.7853...)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from netmrac.base.errors import ConfigError
+from netmrac.base.errors import ConfigError, quote
 from netmrac.base.yamlfile import check_number, check_numbers
 from netmrac.model.validate import check_kind, check_list
 
@@ -43,11 +43,14 @@ class ParamReader:
         """A list of at least ``min_len`` finite numbers."""
         return check_numbers(self.list(key), self.source, key, min_len=min_len)
 
-    def integer(self, key: str, low: int) -> int:
-        """An integer >= ``low``."""
+    def integer(self, key: str, low: int, high: int | None = None) -> int:
+        """An integer in ``low..high`` (no upper bound when ``high`` is None)."""
         value = self.get(key)
-        if isinstance(value, bool) or not isinstance(value, int) or value < low:
-            raise ConfigError(self.source, key, f"is {value!r}", f"an integer >= {low}")
+        if isinstance(value, bool) or not isinstance(value, int) or value < low or (
+                high is not None and value > high):
+            raise ConfigError(self.source, key, f"is {quote(value)}",
+                              f"an integer >= {low}" if high is None
+                              else f"an integer in {low}..{high}")
         return value
 
     def choice(self, key: str, choices) -> str:

@@ -13,14 +13,15 @@ from __future__ import annotations
 
 import array
 import math
+import re
 from dataclasses import dataclass
 from typing import Any, Callable, Sequence
 
 from netmrac.base.errors import ConfigError, quote
 from netmrac.base.yamlfile import check_number, check_numbers, describe
 from netmrac.graph.graph import TOLERANCE
-from netmrac.model.defaults import (COUPLINGS, MAX_COEFFICIENT, MAX_DT, MAX_ROUNDS, MAX_SIGNAL,
-                                    MAX_TIMEOUT, MAX_WINDOW, MIN_DELTA, REFERENCE_KINDS,
+from netmrac.model.defaults import (COUPLINGS, MAX_COEFFICIENT, MAX_DT, MAX_GAIN, MAX_ROUNDS,
+                                    MAX_SIGNAL, MAX_TIMEOUT, MAX_WINDOW, MIN_DELTA, REFERENCE_KINDS,
                                     RK4_REAL_LIMIT, TUNERS)
 from netmrac.model.reference import Reference, Sinusoid
 from netmrac.model.transfer import TransferFunction, assumption1_problems
@@ -173,15 +174,19 @@ def check_timeout(timeout: Any, source: str, field: str) -> float:
     return check_number(timeout, source, field, low=0.0, low_open=True, high=MAX_TIMEOUT)
 
 
+MAX_DELTA = MAX_ROUNDS * MAX_DT
+"""Longest communication period in s: a round holds at most MAX_ROUNDS RK4 steps of MAX_DT."""
+
+
 def check_round_length(delta: Any, source: str, field: str) -> float:
-    """The communication period Delta in s: at least MIN_DELTA (1 us; stamps are in ns)."""
-    return check_number(delta, source, field, low=MIN_DELTA)
+    """The communication period Delta in s: MIN_DELTA (1 us; stamps are in ns) to MAX_DELTA."""
+    return check_number(delta, source, field, low=MIN_DELTA, high=MAX_DELTA)
 
 
 def check_rounds(rounds: Any, source: str, field: str) -> int:
-    """A run's number of rounds K: an integer >= 1."""
-    if isinstance(rounds, bool) or not isinstance(rounds, int) or rounds < 1:
-        raise ConfigError(source, field, f"is {rounds!r}", "an integer >= 1")
+    """A run's number of rounds K: an integer in 1..MAX_ROUNDS (each round is a step at least)."""
+    if isinstance(rounds, bool) or not isinstance(rounds, int) or not 1 <= rounds <= MAX_ROUNDS:
+        raise ConfigError(source, field, f"is {quote(rounds)}", f"an integer in 1..{MAX_ROUNDS}")
     return rounds
 
 
@@ -219,14 +224,16 @@ def check_transfer_function(num: Any, den: Any, source: str, field: str, *,
 
 def check_tuner(kind: Any, gamma: Any, beta: Any, mu: Any, source: str, *,
                 prefix: str = "tuner.") -> TunerSpec:
-    """gamma > 0, mu >= 0, beta > 0 for the high-order tuners (>= 0 for gradient, unused)."""
+    """gamma > 0, mu >= 0, beta > 0 for the high-order tuners (>= 0 for gradient, unused),
+    each at most MAX_GAIN (a larger adaptation gain overflows the first RK4 step)."""
     kind = check_kind(kind, source, f"{prefix}kind", TUNERS)
     if gamma is MISSING:
         raise missing(source, f"{prefix}gamma")
-    return TunerSpec(kind, check_number(gamma, source, f"{prefix}gamma", low=0.0, low_open=True),
+    return TunerSpec(kind, check_number(gamma, source, f"{prefix}gamma", low=0.0, low_open=True,
+                                        high=MAX_GAIN),
                      check_number(beta, source, f"{prefix}beta", low=0.0,
-                                  low_open=kind != "gradient"),
-                     check_number(mu, source, f"{prefix}mu", low=0.0))
+                                  low_open=kind != "gradient", high=MAX_GAIN),
+                     check_number(mu, source, f"{prefix}mu", low=0.0, high=MAX_GAIN))
 
 
 def check_filter_poles(poles: Any, source: str, field: str) -> tuple[float, ...]:
@@ -438,16 +445,26 @@ def check_weights(ids: Sequence[int], weights: Any, source: str, field: str, *,
     return dict(zip(ids, values))
 
 
+NODE_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,254}")
+"""A ROS 2 node name (rcl's rule: letters, digits, underscores; not starting with a digit)."""
+TOPIC_NAME = re.compile(r"/?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*")
+"""A fully expanded ROS 2 topic name without substitutions (``/agent_1/y``)."""
+
+
 def check_name_list(value: Any, source: str, field: str, *, min_len: int = 0,
-                    allowed: str = "names") -> tuple[str, ...]:
-    """A list of distinct non-empty names (node names, topics)."""
+                    allowed: str = "names", pattern: re.Pattern | None = None
+                    ) -> tuple[str, ...]:
+    """A list of distinct non-empty names (node names, topics), each matching ``pattern``."""
     names = check_list(value, source, field)
     if len(names) < min_len:
         raise ConfigError(source, field, f"has {len(names)} entries",
                           f"a list of at least {min_len} {allowed}")
     for k, name in enumerate(names):
-        if not isinstance(name, str) or not name.strip():
-            raise ConfigError(source, f"{field}[{k}]", f"is {name!r}", f"non-empty {allowed}")
+        if not isinstance(name, str) or not name.strip() or (
+                pattern is not None and not pattern.fullmatch(name)):
+            raise ConfigError(source, f"{field}[{k}]", f"is {quote(name)}",
+                              f"non-empty {allowed}" if pattern is None else
+                              f"{allowed} matching {pattern.pattern}")
     if len(set(names)) != len(names):
         raise ConfigError(source, field, "repeats a name", f"distinct {allowed}")
     return tuple(names)

@@ -79,7 +79,7 @@ def test_a_group_knows_what_crosses_its_border(scenario_file):
 
 
 def test_a_diverging_group_names_its_member(scenario_file):
-    s = load_scenario(scenario_file("default", graph="star_5.yaml", tuner={"gamma": 1e7},
+    s = load_scenario(scenario_file("default", graph="star_5.yaml", tuner={"gamma": 1e6},
                                     timing={"duration": 2.0}))
     g = group_core(s, [1, 2, 3, 4, 5])
     y_l = leader_outputs(s)[1]

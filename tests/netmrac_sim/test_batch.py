@@ -59,7 +59,7 @@ def test_gradient_scenarios_share_a_group_whatever_beta_and_mu(mixed):
 @pytest.mark.slow
 def test_a_diverging_scenario_is_retired_without_disturbing_the_others(mixed, scenario_file):
     bad = load_scenario(scenario_file("default", graph="cyclic_5.yaml", timing=SHORT,
-                                      tuner={"kind": "gradient", "gamma": 1e7}))
+                                      tuner={"kind": "gradient", "gamma": 1e6}))
     assert group_key(bad)[1:] == group_key(mixed[1])[1:]
     scenarios = [mixed[0], bad, mixed[1]]
     with pytest.raises(RunError) as single:

@@ -167,7 +167,7 @@ def test_node_cores_reproduce_the_network(scenario_file, graph, kind, error):
 
 
 def test_divergence_names_the_agent_and_time(scenario_file):
-    s = load_scenario(scenario_file("default", tuner={"gamma": 1e7},
+    s = load_scenario(scenario_file("default", tuner={"gamma": 1e6},
                                     timing={"duration": 2.0}))
     with pytest.raises(RunError, match=r"agent \d+ .* at t = [0-9.]+ s"):
         simulate(s)
