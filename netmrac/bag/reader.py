@@ -440,6 +440,9 @@ def _open_directory(bag_dir: Path) -> Bag:
                               allowed=_EXPECTED)
         if storage_id == "mcap" and len(files) == 1 and not compressed:
             return McapBag(bag_dir, _checked_mcap(files[0]))
+        if compressed == "file":
+            for f in files:
+                _check_compressed_file(f)
         return RosbagsBag(bag_dir, storage_id)
     mcaps, db3s = sorted(bag_dir.glob("*.mcap")), sorted(bag_dir.glob("*.db3"))
     if problem is not None:
@@ -502,8 +505,30 @@ def _ros1_bag(path: Path) -> ConfigError:
                        f"--dst {path.with_suffix('')}-ros2")
 
 
+def _check_compressed_file(path: Path) -> None:
+    """A whole-file zstd storage (rosbag2 ``compression_mode: FILE``) that ``rosbags`` would
+    inflate into the temporary directory: its frame must state its size, within
+    :func:`~netmrac.bag._mcap_scan.chunk_size_limit` of the file's own size (as a chunk)."""
+    import zstandard
+
+    with open_input_file(path, "bag") as f:     # a regular file only (never blocks)
+        head = f.read(18)                        # the largest zstd frame header
+    size = path.stat().st_size
+    try:
+        claimed = zstandard.frame_content_size(head)
+    except zstandard.ZstdError:
+        raise ConfigError(str(path), "", "is not a zstd file", "a zstd-compressed rosbag2 "
+                          "storage file (compression_format: zstd)") from None
+    if claimed < 0:
+        raise ConfigError(str(path), "", "is a zstd frame that does not state its size",
+                          "a file rosbag2 compressed (its frames state their size)")
+    if claimed > scan.chunk_size_limit(size):
+        raise ConfigError(str(path), "", scan.chunk_size_problem(claimed, size).replace(
+            "a chunk claims", "its zstd frame claims"), "a compressed rosbag2 storage file")
+
+
 def _bag_metadata(bag_dir: Path) -> tuple[tuple[str, list[Path], bool] | None, str | None]:
-    """``((storage id, files, compressed), None)`` from a sound ``metadata.yaml``, else
+    """``((storage id, files, compression mode or ""), None)`` from a sound ``metadata.yaml``, else
     ``(None, problem)`` -- ``problem`` is None when there is no ``metadata.yaml``."""
     meta = bag_dir / "metadata.yaml"
     if not meta.exists() and not meta.is_symlink():
@@ -524,7 +549,7 @@ def _bag_metadata(bag_dir: Path) -> tuple[tuple[str, list[Path], bool] | None, s
         return None, "storage_identifier is missing"
     mode = str(info.get("compression_mode") or "").lower()
     files = [bag_dir / Path(n).name for n in names]
-    return (storage_id, files, mode not in ("", "none")), None
+    return (storage_id, files, "" if mode in ("", "none") else mode), None
 
 
 def is_netmrac_topic(topic: str) -> bool:

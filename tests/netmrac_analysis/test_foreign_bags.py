@@ -230,3 +230,52 @@ def test_an_attached_scenario_that_contradicts_the_run_info_warns(made, tmp_path
     with pytest.warns(RunInfoMismatchWarning, match=f"run info says {re.escape(said)}"):
         run = load_run(forged)
     np.testing.assert_array_equal(run.trajectory.y, load_run(made["original"]).trajectory.y)
+
+
+def _file_compressed(sqlite: Path, dst: Path, frame: bytes | None = None) -> Path:
+    """``sqlite`` as rosbag2 writes it with ``compression_mode: FILE`` (zstd), or with
+    ``frame`` in place of the compressed storage file."""
+    import zstandard
+
+    shutil.copytree(sqlite, dst)
+    meta = yaml.safe_load((dst / "metadata.yaml").read_text())
+    info = meta["rosbag2_bagfile_information"]
+    (db3,) = info["relative_file_paths"]
+    data = (dst / db3).read_bytes()
+    (dst / db3).unlink()
+    (dst / f"{db3}.zstd").write_bytes(frame if frame is not None else
+                                      zstandard.ZstdCompressor().compress(data))
+    info.update(relative_file_paths=[f"{db3}.zstd"], compression_mode="FILE",
+                compression_format="zstd")
+    for f in info.get("files", []):
+        f["path"] = f"{db3}.zstd"
+    (dst / "metadata.yaml").write_text(yaml.safe_dump(meta))
+    return dst
+
+
+def test_a_file_compressed_bag_analyses_to_the_original_norms(made, tmp_path: Path) -> None:
+    bag = _file_compressed(made["sqlite"], tmp_path / "zstd")
+    run = load_run(bag, scenario=made["scenario"])
+    assert_same_norms(run, load_run(made["original"]))
+
+
+@pytest.mark.parametrize("frame, phrase", [
+    (b"\x28\xb5\x2f\xfd\xe0" + (10 ** 12).to_bytes(8, "little") + b"\0" * 16,
+     "its zstd frame claims 1e+12 bytes uncompressed"),
+    (b"not zstd at all" * 4, "is not a zstd file"),
+], ids=["claims-1e12", "not-zstd"])
+def test_a_compressed_storage_is_checked_before_it_is_inflated(made, tmp_path: Path, frame,
+                                                               phrase) -> None:
+    """rosbags would inflate the file into TMPDIR: what it claims is checked against its size."""
+    bag = _file_compressed(made["sqlite"], tmp_path / "bomb", frame)
+    with pytest.raises(ConfigError, match=re.escape(phrase)):
+        load_run(bag, scenario=made["scenario"])
+
+
+def test_a_zstd_frame_that_hides_its_size_is_refused(made, tmp_path: Path) -> None:
+    import zstandard
+
+    hidden = zstandard.ZstdCompressor(write_content_size=False).compress(b"\0" * 1000)
+    bag = _file_compressed(made["sqlite"], tmp_path / "hidden", hidden)
+    with pytest.raises(ConfigError, match="does not state its size"):
+        load_run(bag, scenario=made["scenario"])
