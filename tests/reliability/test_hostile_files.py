@@ -3,6 +3,8 @@ folders that stay inside --out, the recorder's claim on its bag directory, the e
 the domain-id bound, the node that stopped first, the launcher's signal handling."""
 from __future__ import annotations
 
+import re
+
 import os
 import signal
 import subprocess
@@ -300,3 +302,36 @@ def test_second_stop_request_kills_the_nodes_but_spares_the_recorder(tmp_path):
     finally:
         proc.kill()
         proc.wait()
+
+
+@pytest.mark.parametrize("text, phrase", [
+    ("&a [*a]", "a recursive document"),
+    ("a: &m {b: 1, c: *m}", "a recursive document"),
+    ("n: 1" + "0" * 5000, "too long to read"),
+    ('s: "a\\x1bb"', "the control character U+001B"),
+    ('s: "a\\0b"', "the control character U+0000"),
+    ("[" * 1500 + "]" * 1500, f"nests deeper than {MAX_NESTING} levels"),
+], ids=["recursive-list", "recursive-map", "5000-digits", "escape", "nul", "libyaml-depth"])
+def test_yaml_that_cannot_be_a_netmrac_file_is_one_line(text: str, phrase: str) -> None:
+    with pytest.raises(ConfigError, match=re.escape(phrase)):
+        parse_yaml(text, "x.yaml")
+
+
+def test_shared_aliases_tabs_and_newlines_still_read() -> None:
+    assert parse_yaml("a: &s [1, 2]\nb: *s\nc: 'tab\there'\nd: |\n  two\n  lines\n", "x") == {
+        "a": [1, 2], "b": [1, 2], "c": "tab\there", "d": "two\nlines\n"}
+
+
+@pytest.mark.parametrize("text, phrase", [
+    ("[" * 100_000, "nests too deeply"),
+    ("[" * 100 + "]" * 100, f"nests deeper than {MAX_NESTING} levels"),
+    ('{"a": "\\ud800"}', "a lone surrogate U+D800"),
+    ('{"a": "\\u001b"}', "the control character U+001B"),
+    ("{not json", "is not JSON"),
+])
+def test_json_of_params_and_bags_is_bounded_and_text(text: str, phrase: str) -> None:
+    from netmrac.base.yamlfile import parse_json
+
+    with pytest.raises(ConfigError, match=re.escape(phrase)):
+        parse_json(text, "params.yaml", "run.info_json")
+    assert parse_json('{"m": 3, "tuner": "ht1"}', "x") == {"m": 3, "tuner": "ht1"}

@@ -1,0 +1,1 @@
+&a {name: g, agents: 3, weights: *a}
