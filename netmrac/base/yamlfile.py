@@ -83,7 +83,15 @@ def _check_expansion(root: yaml.Node) -> None:
             continue
         entered.add(id(node))
         stack.append((node, True, depth))
-        stack.extend((c, False, depth + 1) for c in children if id(c) not in expanded)
+        for child in children:
+            key = id(child)
+            if key in expanded:
+                continue
+            if type(child) is yaml.ScalarNode:     # a leaf: counted here, not walked
+                expanded[key] = 1
+                distinct.add(key)
+            else:
+                stack.append((child, False, depth + 1))
 
 
 def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:

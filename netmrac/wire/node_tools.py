@@ -14,6 +14,7 @@ from typing import Callable, Iterable, Mapping
 from netmrac.base.errors import ConfigError, NetmracError, quote
 from netmrac.base.files import read_input_text
 from netmrac.base.yamlfile import parse_yaml
+from netmrac.graph.graph import MAX_AGENTS
 from netmrac.wire.codec import _STAMP, TAIL
 
 
@@ -352,6 +353,9 @@ class NodeFailure(NetmracError):
     exit_code = 3
 
 
+MAX_PARAM_LIST = 4 * MAX_AGENTS + 16
+"""Longest array in a ROS params file: a recorder's topics for MAX_AGENTS agents fit."""
+
 PARAMS_FORMAT = ("a ROS 2 params file: <node name>: {ros__parameters: {name: value, ...}}, "
                  "arrays of one type")
 
@@ -387,6 +391,12 @@ def check_ros_args(argv) -> None:
                 isinstance(sec, dict) and isinstance(sec.get("ros__parameters"), dict)
                 for sec in data.values()):
             raise ConfigError(path, "(top level)", "is not a ROS 2 params file", PARAMS_FORMAT)
+        for node, section in data.items():
+            for key, value in section["ros__parameters"].items():
+                if isinstance(value, list) and len(value) > MAX_PARAM_LIST:
+                    raise ConfigError(path, f"{node}.{key}", f"has {len(value)} entries",
+                                      f"at most {MAX_PARAM_LIST} (rcl's parser takes minutes "
+                                      "over a longer array)")
     from rclpy.utilities import remove_ros_args
     try:
         remove_ros_args(argv)

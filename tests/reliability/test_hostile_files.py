@@ -335,3 +335,16 @@ def test_json_of_params_and_bags_is_bounded_and_text(text: str, phrase: str) -> 
     with pytest.raises(ConfigError, match=re.escape(phrase)):
         parse_json(text, "params.yaml", "run.info_json")
     assert parse_json('{"m": 3, "tuner": "ht1"}', "x") == {"m": 3, "tuner": "ht1"}
+
+
+def test_a_params_array_longer_than_rcl_can_parse_in_time_is_one_line(tmp_path) -> None:
+    """rcl's own params parser took minutes over a 200 000-entry array inside the 1 MiB cap:
+    arrays are capped before rcl sees the file."""
+    from netmrac.wire.node_tools import MAX_PARAM_LIST, check_ros_args
+
+    params = tmp_path / "agents.yaml"
+    params.write_text("agent_1:\n  ros__parameters:\n    initial.theta: ["
+                      + ", ".join(["0.0"] * (MAX_PARAM_LIST + 1)) + "]\n")
+    with pytest.raises(ConfigError, match=rf"agent_1.initial.theta: has {MAX_PARAM_LIST + 1} "
+                                          "entries"):
+        check_ros_args(["agent", "--ros-args", "--params-file", str(params)])
