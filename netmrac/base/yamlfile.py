@@ -4,10 +4,13 @@ Duplicate keys are errors (PyYAML silently keeps the last one), unknown keys are
 such as ``gamam`` must not be ignored), and every message names the file and the field.
 
 Work is bounded on any input: files are read through :func:`netmrac.base.files.read_input_text`
-(regular files of at most :data:`~netmrac.base.files.MAX_TEXT_BYTES`), nesting is limited to
-:data:`MAX_NESTING` levels, aliases may add at most :data:`MAX_ALIAS_VALUES` values (a "billion
-laughs" alias bomb is refused before it is built), and messages quote values through
-:func:`netmrac.base.errors.quote` (at most 60 characters).
+(regular files of at most :data:`~netmrac.base.files.MAX_TEXT_BYTES`) and parsed by LibYAML's C
+parser where PyYAML has it, nesting is limited to :data:`MAX_NESTING` levels, aliases may add
+at most :data:`MAX_ALIAS_VALUES` values (a "billion laughs" alias bomb is refused before it is
+built) and may not refer to a node that contains them, integers past Python's digit limit and
+strings holding control characters or lone surrogates are one error, and messages quote values
+through :func:`netmrac.base.errors.quote` (at most 60 characters). :func:`parse_json` holds
+JSON texts (params values, a bag's metadata) to the same rules.
 """
 from __future__ import annotations
 
