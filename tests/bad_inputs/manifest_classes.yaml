@@ -421,17 +421,17 @@
 - case: delta-1e308-simulate
   cli: simulate
   argv: [scenario_delta_huge.yaml]
-  expect: [scenario_delta_huge.yaml, timing.delta, is 1e+308 s, MAX_ROUNDS]
+  expect: [scenario_delta_huge.yaml, timing.delta, is 1e+308, '<= 1e+07']
   note: caps
 - case: delta-1e308-compose
   cli: make_compose
   argv: [scenario_delta_huge.yaml, -o, '{tmp}/c/compose.yaml']
-  expect: [scenario_delta_huge.yaml, timing.delta, MAX_ROUNDS]
+  expect: [scenario_delta_huge.yaml, timing.delta, '<= 1e+07']
   note: caps
 - case: delta-1e308-leader-params
   cli: leader
   argv: [--ros-args, --params-file, params_leader_delta_huge.yaml]
-  expect: [params_leader_delta_huge.yaml, timing.delta, MAX_ROUNDS]
+  expect: [params_leader_delta_huge.yaml, timing.delta, '<= 1e+07']
   note: caps
 - case: duration-1e308-file
   cli: simulate
@@ -461,12 +461,12 @@
 - case: rounds-1e12-leader-params
   cli: leader
   argv: [--ros-args, --params-file, params_leader_rounds_huge.yaml]
-  expect: [params_leader_rounds_huge.yaml, integration steps]
+  expect: [params_leader_rounds_huge.yaml, timing.rounds, an integer in 1..100000000]
   note: caps
 - case: rounds-1e12-agent-params
   cli: agent
   argv: [--agents, '1', --ros-args, --params-file, params_agent_rounds_huge.yaml]
-  expect: [params_agent_rounds_huge.yaml, integration steps]
+  expect: [params_agent_rounds_huge.yaml, timing.rounds, an integer in 1..100000000]
   note: caps
 - case: leader-den-1e308-simulate
   cli: simulate
@@ -641,7 +641,7 @@
 - case: replay-wait-subscribers-negative
   cli: replay
   argv: [not_a_bag, --wait-subscribers, '-3']
-  expect: [--wait-subscribers, is -3]
+  expect: [--wait-subscribers, "is '-3'"]
   note: replay
 - case: replay-timeline
   cli: replay
@@ -773,7 +773,7 @@
 - case: leader-rounds-zero
   cli: leader
   argv: [--ros-args, --params-file, params_leader_rounds_zero.yaml]
-  expect: [params_leader_rounds_zero.yaml, timing.rounds, an integer >= 1]
+  expect: [params_leader_rounds_zero.yaml, timing.rounds, an integer in 1..100000000]
   note: params
 - case: leader-unknown-parameter
   cli: leader
