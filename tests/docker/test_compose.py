@@ -82,7 +82,7 @@ def test_bridge_compose_has_one_service_per_node(tmp_path: Path) -> None:
         return next(there / inside.relative_to(mount) for mount, there in mounted.items()
                     if inside.is_relative_to(mount))
 
-    assert host(recorder["run.scenario_file"]).read_text() == scenario.text
+    assert host(recorder["run.scenario_file"]).read_text() == scenario.text_beside("graph.yaml")
     assert host(recorder["run.graph_file"]).read_text() == scenario.graph_text
     profile = (directory / "params/fastdds-profile.xml").read_text()
     assert "<interfaceWhiteList>" not in profile and "<type>UDPv4</type>" in profile

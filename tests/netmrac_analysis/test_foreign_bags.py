@@ -167,8 +167,12 @@ def test_garbage_run_info_is_one_line(made, tmp_path: Path) -> None:
     info = netmrac.bag.open_bag(made["original"]).metadata()[RUN_INFO_METADATA]
     bag = rewrite(made["original"], tmp_path / "bad_info", run_info={**info, "rounds": "many"})
     with pytest.raises(ConfigError, match=r"metadata netmrac.rounds: is 'many' \(allowed: a "
-                                          "whole number > 0"):
+                                          r"whole number in 1\.\.100000000"):
         load_run(bag)
+    huge = rewrite(made["original"], tmp_path / "huge_m", run_info={**info, "m": "1000000000"})
+    with pytest.raises(ConfigError, match=r"metadata netmrac.m: is '1000000000' \(allowed: a "
+                                          r"whole number in 1\.\.1000"):
+        load_run(huge)
 
 
 def test_garbage_metadata_yaml(made, tmp_path: Path) -> None:
