@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import logging
+import warnings
 import sys
 from types import ModuleType
 
@@ -54,12 +55,20 @@ class ConsoleHandler(logging.Handler):
             print(text, file=sys.stderr, flush=True)
 
 
+def _warning_line(message, category, filename, lineno, file=None, line=None) -> None:
+    """A Python warning that reaches the console (a bag read around a bad metadata.yaml, a
+    cut-off chunk) as one ``warning: ...`` line, not Python's two-line form with source."""
+    LOG.warning(" ".join(str(message).split()))
+
+
 def configure_logging(verbosity: int) -> None:
-    """Log level of :data:`LOG`: -1 quiet (warnings only), 0 normal, 1 verbose (debug)."""
+    """Log level of :data:`LOG`: -1 quiet (warnings only), 0 normal, 1 verbose (debug).
+    Python warnings shown on the console become one ``warning:`` line each."""
     level = {-1: logging.WARNING, 0: logging.INFO}.get(verbosity, logging.DEBUG)
     LOG.handlers[:] = [ConsoleHandler()]
     LOG.setLevel(level)
     LOG.propagate = False
+    warnings.showwarning = _warning_line
 
 
 def version() -> str:
