@@ -500,10 +500,12 @@ def parse_ids(text: str) -> list[int]:
         if len(ids) > MAX_AGENTS:
             raise ConfigError("--agents", "", f"names more than {MAX_AGENTS} agents",
                               f"at most {MAX_AGENTS} agents (MAX_AGENTS)")
-    twice = sorted({i for i in ids if ids.count(i) > 1})
-    if twice:
-        raise ConfigError("--agents", "", f"names agent {twice[0]} more than once",
-                          "each agent id once")
+    seen: set[int] = set()
+    for i in ids:
+        if i in seen:
+            raise ConfigError("--agents", "", f"names agent {i} more than once",
+                              "each agent id once")
+        seen.add(i)
     return ids
 
 

@@ -33,8 +33,18 @@ MAX_ALIAS_VALUES = 10_000
 """Most values that aliases (``*name``) may add to a document once expanded."""
 
 
-class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader that rejects duplicate and unhashable keys, deep nesting and alias bombs."""
+class _CheckedDocument:
+    """Checks a composed document (alias expansion, recursion, depth) before building it."""
+
+    def construct_document(self, node):  # noqa: ANN001 - PyYAML's signature
+        _check_expansion(node)
+        return super().construct_document(node)
+
+
+class _StrictLoader(_CheckedDocument, yaml.SafeLoader):
+    """SafeLoader that rejects duplicate and unhashable keys, deep nesting and alias bombs
+    (the pure-Python parser, used where PyYAML has no LibYAML: depth is checked while
+    composing, before Python's recursion limit)."""
 
     _depth = 0
 
@@ -49,9 +59,6 @@ class _StrictLoader(yaml.SafeLoader):
         finally:
             self._depth -= 1
 
-    def construct_document(self, node):  # noqa: ANN001
-        _check_expansion(node)
-        return super().construct_document(node)
 
 
 def _check_expansion(root: yaml.Node) -> None:
@@ -149,16 +156,15 @@ def bad_character(text: str) -> str | None:
     return f"{kind} U+{code:04X}"
 
 
-class _StrictCLoader(yaml.CSafeLoader if yaml.__with_libyaml__ else yaml.SafeLoader):
-    """The same strict loader on LibYAML's C parser (about 10x faster on a large file; its
-    own nesting limit is 1000 levels, and :func:`_check_expansion` applies MAX_NESTING)."""
+if yaml.__with_libyaml__:
+    class _StrictCLoader(_CheckedDocument, yaml.CSafeLoader):
+        """The same strict loader on LibYAML's C parser (about 10x faster on a large file;
+        its own nesting limit is 1000 levels, and :func:`_check_expansion` applies
+        MAX_NESTING)."""
+else:
+    _StrictCLoader = _StrictLoader
 
-    def construct_document(self, node):  # noqa: ANN001
-        _check_expansion(node)
-        return super().construct_document(node)
-
-
-for _loader in (_StrictLoader, _StrictCLoader):
+for _loader in {_StrictLoader, _StrictCLoader}:
     _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
     _loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
     _loader.add_constructor("tag:yaml.org,2002:str", _construct_str)
