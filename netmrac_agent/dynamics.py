@@ -65,6 +65,8 @@ from netmrac.model.transfer import TransferFunction, controllable_canonical
 from netmrac.agent.tuners import TUNER_RATES, uses_norm, uses_xi
 
 SPARSE_ABOVE = 300   # plant+filter states beyond which sparse products beat dense ones
+RK4_WEIGHTS = np.array([1.0, 2.0, 2.0, 1.0]) / 3.0
+"""q' = q + (a1 + 2 a2 + 2 a3 + a4) / 3 with the stages' scaled rates a_j = (dt/2) f."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -390,7 +392,7 @@ class RK4Stepper:
         stage = s_mem[1:]
         a = np.empty((4, fs.nq))
         a1, a2, a3 = a[0], a[1], a[2]
-        weights = np.array([1.0, 2.0, 2.0, 1.0]) / 3.0
+        weights = RK4_WEIGHTS
         f1, f2, f3, f4 = (rate.bind(q_mem, a[0]), rate.bind(s_mem, a[1]),
                           rate.bind(s_mem, a[2]), rate.bind(s_mem, a[3]))
         add, multiply, dot = np.add, np.multiply, np.dot

@@ -5,7 +5,7 @@ of all of them, so within the group the coupling needs no network: a round of G 
 y_l(t_k) and the outputs y_j(t_k) of the agents outside G that members hear (plus, with the
 Laplacian error form, the errors e_k(t_k) of the agents outside G that listen to members),
 and advances all members with one RK4 integration of the set. This is the sampled coupling
-of the in-process simulation restricted to G, and equals one :class:`AgentCore` per member.
+of the in-process simulation restricted to G, and equals one core per member.
 """
 from __future__ import annotations
 
@@ -16,12 +16,16 @@ import numpy as np
 from netmrac.agent.core import sample_names
 from netmrac.agent.coupling import neighbour_reference, out_neighbour_term
 from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.straight_line import GroupLayout
 from netmrac.model.defaults import DIVERGENCE_BOUND
 
 
 
 class GroupCore:
-    """Plants, filters and tuners of the agents ``configs`` (one process), stepped together.
+    """Plants, filters and tuners of the agents ``configs`` (one process), stepped together
+    with the numpy FollowerSet: the reference form of a group's round
+    (:class:`netmrac.agent.rounds.RoundCore`; nodes use the generated
+    :class:`~netmrac.agent.straight_line.StraightLineCore`, held equal to this one).
 
     Parameters
     ----------
@@ -35,41 +39,34 @@ class GroupCore:
     remote_y : list of int
         Agents outside the group whose y_j some member hears (the order of ``y_remote``).
     remote_e : list of int
-        Agents outside the group that listen to a member (Laplacian form: the order of
+        Agents outside the group that listen to a member (Laplacian error form: the order of
         ``e_remote``); empty with the local error form.
     """
 
     def __init__(self, configs: Sequence):
         first = configs[0]
-        self.ids = [c.agent_id for c in configs]
+        self.layout = lay = GroupLayout.of(configs)
+        self.ids, self.remote_y, self.remote_e = lay.ids, lay.remote_y, lay.remote_e
+        self.laplacian = lay.laplacian
+        self.weights, self.weights_into = lay.weights, lay.weights_into
+        self.leader_weights = lay.leader_weights
         self.set = FollowerSet([c.follower for c in configs], first.ctrl)
         self.dt, self.substeps = first.dt, first.substeps
-        self.laplacian = first.ctrl.error_form == "laplacian"
-        members = set(self.ids)
-        self.remote_y = sorted({j for c in configs for j in c.in_weights} - members)
-        self.remote_e = sorted({k for c in configs for k in c.out_weights} - members) \
-            if self.laplacian else []
-        # outputs are [y of the members, y of remote_y]; errors [e of members, e of remote_e]
-        y_col = {j: n for n, j in enumerate(self.ids + self.remote_y)}
-        e_col = {k: n for n, k in enumerate(self.ids + self.remote_e)}
         G = len(self.ids)
-        self.weights = np.zeros((G, len(y_col)))           # rows of A_m (Eq. 3)
-        self.weights_into = np.zeros((G, len(e_col)))      # w_ki of the listeners k (Eq. 22)
-        for n, c in enumerate(configs):
-            for j, w in c.in_weights.items():
-                self.weights[n, y_col[j]] = w
-            if self.laplacian:
-                for k, w in c.out_weights.items():
-                    self.weights_into[n, e_col[k]] = w
-        self.leader_weights = np.array([c.leader_weight for c in configs])
         self.names = sample_names(self.set.p, self.set.has_xi)
         self._stepper = self.set.stepper(self.dt)
         self._stepper.load(self.set.q0)
         self.q = self._stepper.q          # the members' state, advanced in place
-        self._y_all = np.zeros(len(y_col))
-        self._e_all = np.zeros(len(e_col))
+        self._y_all = np.zeros(self.weights.shape[1])
+        self._e_all = np.zeros(self.weights_into.shape[1])
         self._ref = np.zeros(G)
         self.round = 0
+
+    @classmethod
+    def from_scenario(cls, scenario, ids: Sequence[int]) -> "GroupCore":
+        """The core of agents ``ids`` of ``scenario``, via the ROS parameters their nodes get."""
+        from netmrac.agent.params import agent_configs
+        return cls(agent_configs(scenario, ids))
 
     def outputs(self) -> np.ndarray:
         """y_i of every member at the current round (Eq. 1)."""

@@ -1,8 +1,9 @@
-"""``agent_<i>``: one follower as a ROS 2 node (a thin shell around :class:`AgentCore`).
+"""``agent_<i>``: one follower as a ROS 2 node, the transport shell of its rounds.
 
 Start by hand: ``python -m netmrac.agent.node --agents 3 --ros-args --params-file FILE``
-(``--agents 1-10`` runs ten agent nodes in one process, whose rounds one
-netmrac.agent.group_driver.GroupDriver takes as one set).
+(``--agents 1-10`` runs ten agent nodes in one process, stepped as one set). A node holds the
+follower's parameters, topics and input guards; its rounds are taken by the process's
+:class:`~netmrac.agent.rounds.RoundDriver`, the same protocol for a lone agent and a group.
 
 Sync mode: round k is taken when r(t_k), y_l(t_k) (first layer; both arrive ahead of time in
 the leader's blocks) and every in-neighbour's y_j(t_k) have arrived (plus the out-neighbours'
@@ -43,16 +44,15 @@ from netmrac.wire.qos import coupling_qos, data_qos, latched_qos
 from netmrac.wire.timeline import delta_ns, round_of_stamp, stamp_of_round
 from netmrac.wire.waitloop import PASSIVE
 
-from netmrac.agent.core import AgentCore, sample_names
-from netmrac.agent.group_driver import GroupDriver, diverged, grouped_stepping
+from netmrac.agent.core import sample_names
 from netmrac.agent.impairments import agent_links
+from netmrac.agent.rounds import RoundDriver, check_same_config, make_core, process_groups
 from netmrac.agent.params import agent_config
 from netmrac.graph.graph import LEADER, MAX_AGENTS
 from netmrac.model.impairments import LEADER_OUTPUT, REFERENCE, Input
 
 START_TIMEOUT = 60.0   # s to get every publisher/subscription matched
-LEADER_BLOCK_KEY = Input("block", LEADER)    # the guard of /netmrac/leader_block (sync)
-TICK_OFFSET_S = 1e-4  # s after a round boundary that a realtime tick is due
+LEADER_BLOCK_KEY = Input("block", LEADER)    # the guard of /netmrac/leader_block
 IDLE_FLUSH_S = 0.05   # s without a round taken before a partial batch goes to the recorder
 
 PARAMETERS = {
@@ -98,46 +98,57 @@ PARAMETERS = {
 
 
 class AgentNode(Node):
-    """One follower: subscribes to r, y_l (first layer) and its in-neighbours' y only."""
+    """One follower: its parameters, its topics, the guards of what it hears.
+
+    The process's :class:`~netmrac.agent.rounds.RoundDriver` takes the rounds; the node moves
+    what they need and produce in and out: ``send_y``/``send_e`` publish a member's coupling,
+    ``record``/``send_batch`` its state samples (batches to the recorder, ``/agent_<i>/state``
+    while a live tool subscribes). The driver's lead node (the lowest id of a stepped group,
+    or the agent alone) holds the subscriptions to the group's remote inputs, the leader's
+    blocks and the timers.
+    """
 
     def __init__(self, agent_id: int, hosted: Sequence[int] = ()):
         super().__init__(agent_node(agent_id), automatically_declare_parameters_from_overrides=True)
         params = parameters_of(self, sim_time_refused=SIM_TIME_REFUSED["agent"])
         cfg = agent_config(params, f"ros-params of {self.get_name()}", node_id=agent_id)
         describe_parameters(self, PARAMETERS)
-        self.cfg, self.core = cfg, AgentCore(cfg)
-        # co-hosted agents (netmrac.agent.group_driver): a process of several agents steps
-        # them as one set, so what they send each other never crosses the network
-        grouped = grouped_stepping(cfg.mode, cfg.impairments, len(hosted))
-        self.co_hosted = frozenset(hosted) if grouped else frozenset()
-        self.driver = None                 # the GroupDriver that takes this agent's rounds
-        # the inputs, once (a round looks them up): r, y_l (first layer) and every
-        # in-neighbour's y in the state sample's order; e_k of every agent k that listens to
-        # this one (Laplacian error form); the y values a round takes through its links
-        leader_y = [LEADER_OUTPUT] if self.core.hears_leader else []
-        self.neighbour_y = [(j, Input("y", j)) for j in self.core.in_neighbours]
-        self.outputs_heard = [REFERENCE] + leader_y + [key for _, key in self.neighbour_y]
-        self.errors_heard = [Input("e", k) for k in self.core.out_neighbours]
-        self.y_heard = [key for _, key in self.neighbour_y] + leader_y
+        self.cfg = cfg
+        # the agents stepped with this one (netmrac.agent.rounds): what they send each other
+        # never crosses the network
+        group = next(g for g in process_groups(hosted or [agent_id], cfg.mode, cfg.impairments)
+                     if agent_id in g)
+        self.co_hosted = frozenset(group) if len(group) > 1 else frozenset()
+        self.is_lead = agent_id == group[0]
+        self.driver: RoundDriver | None = None
+        laplacian = cfg.ctrl.error_form == "laplacian"
+        self.hears_leader = cfg.leader_weight > 0
+        self.in_neighbours = sorted(cfg.in_weights)
+        self.out_neighbours = sorted(cfg.out_weights) if laplacian else []
+        # the inputs whose age a real-time sample records, in its order: r, y_l (first
+        # layer), every in-neighbour's y
+        self.outputs_heard = [REFERENCE] + ([LEADER_OUTPUT] if self.hears_leader else []) + \
+            [Input("y", j) for j in self.in_neighbours]
         self.delta_ns = delta_ns(cfg.delta)
-        self.rounds = cfg.rounds
         self.realtime = cfg.mode == "realtime"
-        self.finished = False
+        self.started = False
         qos = data_qos(cfg.window)
         self.coupling_qos = coupling_qos(cfg.window, cfg.mode)   # y and e: best effort in realtime
         name = self.get_name()
-        p = self.core.set.p
-        fields = sample_names(p, self.core.set.has_xi)
+        n = cfg.follower.plant.order
+        p = 2 * n + int(cfg.ctrl.bias)
+        fields = sample_names(p, cfg.ctrl.tuner != "gradient")
         if self.realtime:
-            fields += [f"age_{j}" for j in self._sources()] + ["missed"]
+            sources = [key.source_name for key in self.outputs_heard]
+            fields += [f"age_{j}" for j in sources] + ["missed"]
             if cfg.impairments != "none":       # per-link losses of the impairment layer
-                fields += [f"drops_{j}" for j in self._sources()[1:]]
+                fields += [f"drops_{j}" for j in sources[1:]]
         self.codec_y = SampleCodec(name, ["y"])
         self.codec_e = SampleCodec(name, ["e"])
         self.codec_state = SampleCodec(name, fields)
         self.codec_batch = BatchCodec(name, fields)
         self.batch_size = batch_rounds(cfg.window)
-        self.batch: list[list[float]] = []     # state samples not yet sent to the recorder
+        self.batch: list = []                  # state samples not yet sent to the recorder
         # publishers and how many subscribers each must have before time starts: the
         # coupling goes to the agents that listen, the batches to the recorder
         listeners = [k for k, w in cfg.out_weights.items() if w > 0 and k not in self.co_hosted]
@@ -145,72 +156,62 @@ class AgentNode(Node):
         self.pub_y = self.create_publisher(JointState, agent_y(agent_id), self.coupling_qos)
         self.pub_state = self.create_publisher(JointState, agent_state(agent_id), qos)
         self.pub_batch = self.create_publisher(JointState, agent_batch(agent_id), qos)
+        self._publish_y = self.pub_y.handle.publish_raw     # raw bytes, no type dispatch
         self.live_state = False            # a live tool subscribes to /agent_<i>/state
         self.expected = [(self.pub_y, y_readers), (self.pub_batch, 1)]
         self.pub_e = None
-        if self.core.laplacian:
+        if laplacian:
             self.pub_e = self.create_publisher(JointState, agent_e(agent_id), self.coupling_qos)
             e_readers = len(set(cfg.in_weights) - self.co_hosted) if cfg.e_readers is None \
                 else cfg.e_readers
             self.expected.append((self.pub_e, e_readers))
         self.pub_ready = self.create_publisher(String, READY, latched_qos())
+        self.input_guards: dict[Input, InputGuard] = {}   # who may publish each input, how
+        self.block_guards: dict[int, InputGuard] = {}
+        self.subs: list = []
+        self.created = time.monotonic()
+        self.match_timer = steady_timer(self, 0.02, self._check_matched)
+
+    @property
+    def finished(self) -> bool:
+        return self.driver is not None and self.driver.finished
+
+    def serve(self, driver: RoundDriver) -> None:
+        """Become the lead of ``driver``: subscribe to its remote inputs (one subscription
+        per input and process), the leader's blocks, the start (realtime); run its timers."""
+        self.driver = driver
+        for slot, key in enumerate(driver.input_keys):
+            self.subs.append(self._subscribe(key, slot))
+        self.input_guards[LEADER_BLOCK_KEY] = self._block_guard(self.batch_size)
+        self.subs.append(self.create_subscription(JointState, LEADER_BLOCK,
+                                                  self._on_leader_block, data_qos(self.cfg.window),
+                                                  raw=True))
         if self.realtime:
             self.create_subscription(Float64, START, self._on_start, latched_qos(1))
-        # subscriptions: exactly what the control law needs
-        self.input_guards: dict[Input, InputGuard] = {}   # who may publish each input, how
-        heard = self.outputs_heard + self.errors_heard
-        heard = [key for key in heard if key.sender != LEADER]    # in the leader's blocks
-        if self.co_hosted:                  # the driver subscribes once per remote input
-            heard = []
-        self.subs = [self._subscribe(key) for key in heard]
-        self.block_guards: dict[int, InputGuard] = {}
-        if self.is_lead:                    # one per process
-            self.input_guards[LEADER_BLOCK_KEY] = self._block_guard(self.batch_size)
-            self.subs.append(self.create_subscription(JointState, LEADER_BLOCK,
-                                                      self._on_leader_block, qos, raw=True))
-        self.inbox: dict[int, dict[Input, float]] = {}
-        # what a round needs before it can be taken: r, y_l (first layer), the neighbours' y
-        self.needed_keys = frozenset(self.outputs_heard)
-        # the impairment layer (netmrac.agent.impairments): what the agent hears of its inputs,
-        # the same seeded links the in-process simulation applies
-        self.links = None if cfg.impairments == "none" else agent_links(
-            cfg.impairments, agent_id, in_neighbours=self.core.in_neighbours,
-            hears_leader=self.core.hears_leader, out_neighbours=self.core.out_neighbours,
-            delta=cfg.delta)
-        self.heard: dict[int, dict] = {}
-        self.link_rounds: dict = {}       # realtime: round of each value pushed into a link
-        self.link_drops: dict = {}        # realtime: messages each link lost so far
-        self.latest: dict = {}
-        self.ahead: dict[int, tuple[float, float]] = {}   # realtime: r, y_l of coming rounds
-        self.e_sent = -1
-        self.y0_sent = False
-        self.started = False
-        self.created = time.monotonic()
-        self.last_progress = time.monotonic()
-        self.missed = 0
-        self.t0_wall = None
-        self.match_timer = steady_timer(self, 0.02, self._check_matched)
         self.tick_timer = None
-        if self.is_lead:      # in a group, one node's timers serve all (one wake-up, not K)
-            self.watchdog = steady_timer(self, 0.5, self._watch)
-            self.idle_timer = steady_timer(self, IDLE_FLUSH_S, self._flush_if_idle)
+        self.watchdog = steady_timer(self, 0.5, self._watch)
+        self.idle_timer = steady_timer(self, IDLE_FLUSH_S,
+                                       lambda: driver.flush_idle(IDLE_FLUSH_S))
 
     def _topic(self, key: Input) -> str:
         if key.sender == LEADER:
             return LEADER_BLOCK
         return agent_y(key.sender) if key.channel == "y" else agent_e(key.sender)
 
-    def _sources(self):
-        return [key.source_name for key in self.outputs_heard]
-
-    def _subscribe(self, key):
-        """Subscribe to an agent's y or e (``key``), with the guard of its sender."""
+    def _subscribe(self, key: Input, slot: int):
+        """Subscribe to an agent's y or e (``key``), checked by the guard of its sender, into
+        the driver's input ``slot``."""
         topic, sender = self._topic(key), agent_node(key.sender)
         template = SampleCodec(sender, [key.channel]).encode(0, [0.0])
-        self.input_guards[key] = InputGuard(self.get_name(), topic, sender, template, 1)
-        return self.create_subscription(JointState, topic,
-                                        lambda data, key=key: self._on_input(key, data),
-                                        self.coupling_qos, raw=True)
+        guard = self.input_guards[key] = InputGuard(self.get_name(), topic, sender, template, 1)
+        sample, put, dns = guard.sample, self.driver.put, self.delta_ns
+        half = dns // 2
+
+        def on_input(data):
+            stamp, values = sample(data)   # the sender's layout, a valid stamp, finite values
+            put(slot, (stamp + half) // dns, values[0])
+        return self.create_subscription(JointState, topic, on_input, self.coupling_qos,
+                                        raw=True)
 
     # -- start-up -------------------------------------------------------------------------
     def _check_matched(self):
@@ -221,15 +222,16 @@ class AgentNode(Node):
                 raise NodeFailure(f"{self.get_name()}: not matched within {START_TIMEOUT:.0f} s: "
                                   + ", ".join(missing_matches(self.expected, self.subs)))
             return
-        self._check_publishers()
+        self.check_publishers()
         self.started = True
         self.match_timer.cancel()
         self.pub_ready.publish(String(data=self.get_name()))
         say(self, f"READY {self.get_name()}")
-        self.last_progress = time.monotonic()
+        if self.driver is not None and self.is_lead:
+            self.driver.last_progress = time.monotonic()
 
     # -- inputs ---------------------------------------------------------------------------
-    def _check_publishers(self):
+    def check_publishers(self) -> None:
         """Only the expected node publishes each input (docs/security.md)."""
         for guard in self.input_guards.values():
             guard.check_publishers(self)
@@ -243,59 +245,42 @@ class AgentNode(Node):
         return self.block_guards[n]
 
     def _on_leader_block(self, data):
-        """Sync: r and y_l of a block of rounds (netmrac.wire.batch), sent ahead of time."""
+        """r and y_l of a block of rounds (netmrac.wire.batch), sent ahead of time."""
         if len(data) < HEADER_BYTES:         # no stamp to choose the block's guard by
             self._block_guard(self.batch_size).reject(f"{len(data)} bytes, no header")
+        rounds = self.cfg.rounds
         k0 = round_of_stamp(stamp_ns(data), self.delta_ns)
-        if not 0 <= k0 <= self.rounds:
+        if not 0 <= k0 <= rounds:
             self._block_guard(self.batch_size).reject(
-                f"a block from round {k0}, outside the run's rounds 0..{self.rounds}")
-        values = self._block_guard(batch_end(k0, self.batch_size, self.rounds) + 1 - k0) \
+                f"a block from round {k0}, outside the run's rounds 0..{rounds}")
+        values = self._block_guard(batch_end(k0, self.batch_size, rounds) + 1 - k0) \
             .check(data)                     # [r, y_l] of each round, one after the other
-        rows = zip(values[0::2], values[1::2])
-        if self.driver is not None:
-            self.driver.put_block(k0, rows)
-            return
-        if self.realtime:      # held until the tick of their round
-            self.ahead.update(enumerate(rows, start=k0))
-            return
-        self._send_y0()
-        for k, (r, y_l) in enumerate(rows, start=k0):
-            if k < self.core.round:
-                continue
-            box = self.inbox.setdefault(k, {})
-            box[REFERENCE] = r
-            if self.core.hears_leader:
-                box[LEADER_OUTPUT] = y_l
-        self._advance_sync()
+        self.driver.put_block(k0, zip(values[0::2], values[1::2]))
 
-    def _send_y0(self):
-        if not self.y0_sent:
-            # y(t_0) goes out once time has started (the leader's first round arrives only
-            # after every node is ready): a writer can see a subscriber before that reader
-            # has matched the writer, and a sample sent in between is lost to it
-            self.y0_sent = True
-            self.pub_y.publish(self.codec_y.encode(0, [self.core.output()]))
+    # -- what the driver sends ------------------------------------------------------------
+    def has_y_listeners(self) -> bool:
+        return self.pub_y.get_subscription_count() > 0
 
-    def _record(self, k: int, stamp: int, values: list[float]) -> None:
-        """Queue round k's state sample for the recorder; send the batch once it is whole."""
-        if not self.batch:
-            self.live_state = self.pub_state.get_subscription_count() > 0
+    def has_e_listeners(self) -> bool:
+        return self.pub_e is not None and self.pub_e.get_subscription_count() > 0
+
+    def send_y(self, stamp: int, y: float) -> None:
+        self._publish_y(self.codec_y.encode(stamp, (y,)))
+
+    def send_e(self, stamp: int, e: float) -> None:
+        self.pub_e.publish(self.codec_e.encode(stamp, (e,)))
+
+    def start_batch(self) -> None:
+        """A batch begins: is a live tool subscribed to /agent_<i>/state?"""
+        self.live_state = self.pub_state.get_subscription_count() > 0
+
+    def record(self, stamp: int, row) -> None:
+        """Queue a round's state sample for the recorder (and a live tool)."""
         if self.live_state:
-            self.pub_state.publish(self.codec_state.encode(stamp, values))
-        self.batch.append(values)
-        if k == batch_end(k, self.batch_size, self.rounds):
-            self._send_batch(k)
+            self.pub_state.publish(self.codec_state.encode(stamp, row))
+        self.batch.append(row)
 
-    def _flush_if_idle(self):
-        """Stalled (a neighbour is silent or has failed, the run is stopping): the recorder
-        gets every round taken so far, so the bag shows who stopped where."""
-        now = time.monotonic()
-        for node in self.driver.members if self.driver is not None else [self]:
-            if node.batch and not node.finished and now - node.last_progress > IDLE_FLUSH_S:
-                node._send_batch(node.next_round - 1)
-
-    def _send_batch(self, k: int) -> None:
+    def send_batch(self, k: int) -> None:
         """Send the queued samples, the last of which is round ``k``."""
         if self.batch:
             first = k + 1 - len(self.batch)
@@ -303,179 +288,39 @@ class AgentNode(Node):
                 stamp_of_round(first, self.delta_ns), self.batch))
             self.batch = []
 
-    def _on_input(self, key, data):
-        # the sender's layout, a valid stamp and a finite value
-        value = self.input_guards[key].check(data)[0]
-        k = round_of_stamp(stamp_ns(data), self.delta_ns)
-        if self.driver is not None:
-            self.driver.put(k, key, value)
-            return
-        if self.realtime:
-            self.latest[key] = (k, value)
-            return
-        if k < self.core.round:
-            return            # a duplicate of a round already taken (cannot happen with DDS)
-        self._send_y0()
-        self.inbox.setdefault(k, {})[key] = value
-        self._advance_sync()
-
-    def _needed(self, box) -> bool:
-        return self.needed_keys <= box.keys()
-
-    def _advance_sync(self):
-        while not self.finished:
-            k = self.core.round
-            box = self.inbox.get(k)
-            if box is None or not self._needed(box):
-                return
-            heard = self.heard.setdefault(k, {})
-            if "y" not in heard:          # each link is taken once per round, in order
-                heard["y"] = self._hear(k, box, self.y_heard)
-            y_nb = {j: heard["y"][key] for j, key in self.neighbour_y}
-            y_l = heard["y"].get(LEADER_OUTPUT, 0.0)
-            if self.pub_e is not None:
-                if self.e_sent < k:
-                    e = self.core.error(y_nb, y_l)
-                    self.pub_e.publish(self.codec_e.encode(stamp_of_round(k, self.delta_ns),
-                                                           [e]))
-                    self.e_sent = k
-                if not all(key in box for key in self.errors_heard):
-                    return
-            e_heard = self._hear(k, box, self.errors_heard)
-            e_out = {key.sender: value for key, value in e_heard.items()}
-            del self.heard[k]
-            last = k >= self.rounds
-            sample = self.core.step(box[REFERENCE], y_nb, y_l, e_out, advance=not last)
-            del self.inbox[k]
-            self._record(k, stamp_of_round(k, self.delta_ns), sample.values())
-            self.last_progress = time.monotonic()
-            if last:
-                self._check_publishers()      # an intruder gone before the watchdog looked
-                self.finished = True
-                return
-            self._check_finite(k + 1)
-            self.pub_y.publish(self.codec_y.encode(stamp_of_round(k + 1, self.delta_ns),
-                                                   [self.core.output()]))
-
-    def _hear(self, k: int, box: dict, keys: list[Input]) -> dict[Input, float]:
-        """Round k's values of ``keys`` as the agent hears them (through its links, if any)."""
-        if self.links is None:
-            return {key: box[key] for key in keys}
-        return {key: self.links[key].take(k, box[key]) for key in keys}
-
-    def _check_finite(self, k):
-        if not self.core.finite():
-            raise diverged(self.get_name(), k, self.cfg.delta)
-
-    @property
-    def is_lead(self) -> bool:
-        """Alone, or the lowest id of a stepped group (netmrac.agent.group_driver)."""
-        return not self.co_hosted or self.cfg.agent_id == min(self.co_hosted)
-
-    @property
-    def next_round(self) -> int:
-        """The round this agent takes next (its group's, when a GroupDriver steps it)."""
-        return self.core.round if self.driver is None else self.driver.core.round
+    def say(self, text: str) -> None:
+        say(self, text)
 
     # -- realtime -------------------------------------------------------------------------
     def _on_start(self, msg):
         """Realtime: every node counts rounds from the leader's wall-clock start, so a node
         that was late (or starved) catches up instead of running behind its neighbours."""
-        if self.driver is not None:         # one timer for the group
-            if self is self.driver.lead:
-                self.driver.start(time.monotonic() - (time.time() - msg.data), TICK_OFFSET_S)
+        if self.tick_timer is not None:
             return
-        if self.tick_timer is None:
-            self.t0_wall = time.monotonic() - (time.time() - msg.data)
-            # the ticks fire just after the round boundaries t0 + k Delta: a timer started
-            # at a random phase would take every round near the next boundary, and any jitter
-            # would make it a miss
-            phase = (time.monotonic() - self.t0_wall) % self.cfg.delta
-            time.sleep(self.cfg.delta - phase + TICK_OFFSET_S)
-            self.tick_timer = steady_timer(self, self.cfg.delta, self._tick)
-            # the held inputs no longer wake the node: the spin loop takes them when a timer
-            # of this node fires, before its callback -- one wake-up per round, not one per input
-            for sub in self.subs:
-                setattr(sub, PASSIVE, True)
-            self._tick()
-
-    def _tick(self):
-        """Take every round that is due by the wall clock; a round taken late is a miss."""
-        due = int((time.monotonic() - self.t0_wall) / self.cfg.delta)
-        while not self.finished and self.core.round <= due:
-            late = self.core.round < due
-            self._realtime_round()
-            self.missed += int(late)
-
-    def _realtime_round(self):
-        k = self.core.round
-        now = time.monotonic()
-        if k in self.ahead:              # round k's r and y_l from the leader's block
-            r, y_l = self.ahead.pop(k)
-            self.latest[REFERENCE] = (k, r)
-            self.latest[LEADER_OUTPUT] = (k, y_l)
-        ages, vals, drops = [], {}, []
-        for key in self.outputs_heard:
-            kk, v = self.latest.get(key, (0, 0.0))
-            link = None if self.links is None or key == REFERENCE else self.links[key]
-            if link is not None:      # the latest value goes through the impaired link
-                self.link_rounds.setdefault(key, []).append(kk)
-                v = link.take(k, v)
-                kk = self.link_rounds[key][link.last_source]
-                self.link_drops[key] = self.link_drops.get(key, 0) + int(link.lost(k))
-                drops.append(self.link_drops[key])
-            vals[key] = v
-            # age: wall time since the sample's round began (every node counts rounds from the
-            # leader's start, and nobody publishes round kk before it is due, so age >= 0)
-            ages.append(now - (self.t0_wall + kk * self.cfg.delta))
-        y_nb = {j: vals[key] for j, key in self.neighbour_y}
-        last = k >= self.rounds
-        y_l = vals.get(LEADER_OUTPUT, 0.0)
-        e_out = {}
-        stamp = stamp_of_round(k, self.delta_ns)
-        if self.pub_e is not None:
-            self.pub_e.publish(self.codec_e.encode(stamp, [self.core.error(y_nb, y_l)]))
-            e_out = {j: self.latest.get(Input("e", j), (0, 0.0))[1]
-                     for j in self.core.out_neighbours}
-            if self.links is not None:
-                e_out = {j: self.links[Input("e", j)].take(k, v) for j, v in e_out.items()}
-        self.pub_y.publish(self.codec_y.encode(stamp, [self.core.output()]))
-        sample = self.core.step(vals[REFERENCE], y_nb, y_l, e_out, advance=not last)
-        self._record(k, stamp, sample.values() + ages + [self.missed] + drops)
-        self.last_progress = now          # a batch goes out when whole, not at the idle flush
-        if last:
-            self._check_publishers()
-            self.finished = True
-            say(self, f"{self.get_name()}: missed {self.missed} of {self.rounds + 1} deadlines")
-            return
-        self._check_finite(k + 1)
+        driver = self.driver
+        wait = driver.start(time.monotonic() - (time.time() - msg.data))
+        # the ticks fire at this process's slot of the round boundaries: a timer started at a
+        # random phase would take every round near the next boundary, and any jitter would
+        # make it a miss
+        time.sleep(wait)
+        self.tick_timer = steady_timer(self, self.cfg.delta, driver.tick)
+        # the held inputs no longer wake the node: the spin loop takes them when a timer of
+        # this node fires, before its callback -- one wake-up per round, not one per input
+        for sub in self.subs:
+            setattr(sub, PASSIVE, True)
+        driver.tick()
 
     # -- watchdog and shutdown ------------------------------------------------------------------
     def _watch(self):
-        if self.driver is not None:        # the lead node watches its group
-            for node in self.driver.members:
-                if not node.finished:
-                    node._check_publishers()
-            self.driver.watch()
-            return
-        if not self.finished:
-            self._check_publishers()
-        if not self.started or self.finished or self.realtime:
-            return
-        # before time starts (other hosts may still be starting) the start-up limit applies
-        limit = self.cfg.timeout if self.inbox or self.core.round else START_TIMEOUT
-        if time.monotonic() - self.last_progress > limit:
-            k = self.core.round
-            box = self.inbox.get(k, {})
-            missing = list(dict.fromkeys(  # r and y_l share the leader's block topic
-                self._topic(key) for key in self.outputs_heard + self.errors_heard
-                if key not in box))
-            raise NodeFailure(f"{self.get_name()}: round {k}: nothing heard on "
-                              f"{', '.join(missing)} for {limit:g} s")
+        for node in self.driver.members:
+            if not node.finished:
+                node.check_publishers()
+        self.driver.watch(self._topic)
 
     def flush(self):
         """Send what the recorder has not got yet (also after a failure), wait for the acks."""
-        self._send_batch(self.next_round if self.finished else self.next_round - 1)
+        if self.driver is not None:
+            self.send_batch(self.driver.round if self.finished else self.driver.round - 1)
         wait_acked([self.pub_y, self.pub_batch, self.pub_state]
                    + ([self.pub_e] if self.pub_e else []))
 
@@ -522,13 +367,26 @@ def main(argv=None) -> None:
 
 
 def hosted_nodes(ids: list[int]) -> list[AgentNode]:
-    """The agent nodes of one process; a sync group is stepped by one GroupDriver."""
-    nodes = [AgentNode(i, hosted=ids) for i in ids]
-    if nodes[0].co_hosted:
-        GroupDriver(nodes, START_TIMEOUT)
-    if nodes[0].realtime:
-        take_realtime_priority(nodes[0])
-    return nodes
+    """The agent nodes of one process and their drivers: one for a stepped group, one per
+    agent otherwise (netmrac.agent.rounds.process_groups)."""
+    nodes = {i: AgentNode(i, hosted=ids) for i in ids}
+    first = nodes[ids[0]].cfg
+    for group in process_groups(ids, first.mode, first.impairments):
+        members = [nodes[i] for i in group]
+        check_same_config(members)
+        lead = members[0]
+        links = None if lead.cfg.impairments == "none" else agent_links(
+            lead.cfg.impairments, lead.cfg.agent_id, in_neighbours=lead.in_neighbours,
+            hears_leader=lead.hears_leader, out_neighbours=lead.out_neighbours,
+            delta=lead.cfg.delta)
+        driver = RoundDriver(members, make_core([n.cfg for n in members]), links=links,
+                             start_timeout=START_TIMEOUT)
+        for node in members:
+            node.driver = driver
+        lead.serve(driver)
+    if first.mode == "realtime":
+        take_realtime_priority(nodes[ids[0]])
+    return list(nodes.values())
 
 
 if __name__ == "__main__":

@@ -74,7 +74,7 @@ class AgentConfig(TimedConfig):
     impairments : Impairments or "none"
     y_readers, e_readers : int or None
         Subscriptions /agent_<i>/y (/e) must have before time starts, when agents of one
-        process are stepped together (netmrac.agent.group_driver); None: one per listener.
+        process are stepped together (netmrac.agent.rounds); None: one per listener.
     """
 
     agent_id: int
@@ -99,7 +99,7 @@ def agent_parameters(scenario, agent_id: int, *, mode: str = "sync",
     """The flat ``ros__parameters`` mapping of ``agent_<agent_id>`` for ``scenario``.
 
     ``readers``: (y, e) subscriptions the agent's topics get when agents are grouped into
-    processes (:func:`netmrac.agent.group_driver.topic_readers`); None: one per listener.
+    processes (:func:`netmrac.agent.rounds.topic_readers`); None: one per listener.
     """
     g, spec, t, tm = scenario.graph, scenario.agent(agent_id), scenario.tuner, scenario.timing
     ins = g.in_neighbours(agent_id)
@@ -123,6 +123,12 @@ def agent_parameters(scenario, agent_id: int, *, mode: str = "sync",
         else json.dumps(scenario.impairments.to_dict()),
     } | ({} if readers is None else {"sync.y_readers": readers[0],
                                       "sync.e_readers": readers[1]})
+
+
+def agent_configs(scenario, ids) -> list[AgentConfig]:
+    """The validated configurations of agents ``ids`` of ``scenario``, through the same ROS
+    parameters their nodes get (what a core of those agents is built from)."""
+    return [agent_config(agent_parameters(scenario, i)) for i in ids]
 
 
 def without_empty_lists(params: dict) -> dict:

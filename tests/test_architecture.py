@@ -167,7 +167,7 @@ def test_the_agents_core_and_the_params_files_load_no_ros():
     import subprocess
     import sys
     code = ("import sys; import netmrac.agent.core, netmrac.agent.group, "
-            "netmrac.agent.group_driver, netmrac.agent.params, netmrac.launch.params_files; "
+            "netmrac.agent.rounds, netmrac.agent.params, netmrac.launch.params_files; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in "
             "('rclpy', 'std_msgs', 'sensor_msgs')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

@@ -127,6 +127,13 @@ class RunError(NetmracError):
     exit_code = 1
 
 
+class NodeFailure(NetmracError):
+    """A ROS node ends its run: a silent input, a diverged state, an untrusted sample, bad
+    parameters found at run time. The node prints the one line and exits with 3."""
+
+    exit_code = 3
+
+
 def run_cli(main: Callable[[], int | None]) -> None:
     """Run a command-line ``main`` and turn a :class:`NetmracError` into one line + exit code."""
     try:

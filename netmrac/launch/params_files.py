@@ -9,7 +9,7 @@ from pathlib import Path
 import yaml
 
 from netmrac.agent.params import agent_parameters, without_empty_lists
-from netmrac.agent.group_driver import leader_block_readers, topic_readers
+from netmrac.agent.rounds import leader_block_readers, topic_readers
 from netmrac.leader.params import leader_parameters
 from netmrac.model.metadata import run_info
 from netmrac.wire import agent_node, run_topics
@@ -36,7 +36,7 @@ def write_params_files(scenario, params_dir: Path, *, mode: str, window: int, ti
     """Write agents.yaml (one section per agent), leader.yaml and recorder.yaml.
 
     ``groups``: the agent ids of each agent process (default: one process per agent); a
-    stepped group subscribes once to the leader's blocks (netmrac.agent.group_driver).
+    stepped group subscribes once to the leader's blocks (netmrac.agent.rounds).
     """
     groups = groups if groups is not None else [[i] for i in scenario.graph.agent_ids]
     params_dir.mkdir(parents=True, exist_ok=True)

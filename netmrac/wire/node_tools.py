@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Iterable, Mapping
 
-from netmrac.base.errors import ConfigError, NetmracError, quote
+from netmrac.base.errors import ConfigError, NetmracError, NodeFailure, quote
 from netmrac.base.files import read_input_text
 from netmrac.base.yamlfile import parse_yaml
 from netmrac.graph.graph import MAX_AGENTS
@@ -269,12 +269,17 @@ class InputGuard:
 
     def check(self, data) -> tuple[float, ...]:
         """The values of ``data``; NodeFailure unless it is a well-formed sample of the sender."""
+        return self.sample(data)[1]
+
+    def sample(self, data) -> tuple[int, tuple[float, ...]]:
+        """(header.stamp in ns, values) of ``data``; NodeFailure unless it is a well-formed
+        sample of the sender."""
         if len(data) == self.size and data[:4] == self.head and \
                 data[12:self.values_at] == self.middle and data[-TAIL:] == self.tail:
             sec, nsec = _STAMP.unpack_from(data, 4)
             values = self.values.unpack_from(data, self.values_at)
             if sec >= 0 and nsec < 1_000_000_000 and all(map(math.isfinite, values)):
-                return values
+                return sec * 1_000_000_000 + nsec, values
             self.reject(f"a stamp of {sec} s {nsec} ns" if sec < 0 or nsec >= 1_000_000_000
                         else f"non-finite values {values}")
         self.reject(_sample_problem(bytes(data), self.sender))
@@ -345,12 +350,6 @@ def missing_matches(publishers, subscriptions) -> list[str]:
            for p, n in publishers if p.get_subscription_count() < n]
     return out + [f"{s.topic_name} (no publisher)" for s in subscriptions
                   if s.get_publisher_count() < 1]
-
-
-class NodeFailure(NetmracError):
-    """A node ends the run: timeout, divergence, bad parameters. Exit code 3."""
-
-    exit_code = 3
 
 
 MAX_PARAM_LIST = 4 * MAX_AGENTS + 16

@@ -2,13 +2,13 @@
 import numpy as np
 import pytest
 
-from netmrac.agent.core import AgentCore
 from netmrac.agent.group import GroupCore
-from netmrac.agent.params import agent_config, agent_parameters
+from netmrac.agent.params import agent_config, agent_configs, agent_parameters
+from netmrac.agent.straight_line import StraightLineCore
 from netmrac.model.scenario import load_scenario
 from netmrac.sim.network import leader_outputs, simulate
 
-# graph, tuner, error form, the processes (groups of agent ids; a lone id is an AgentCore)
+# graph, tuner, error form, the processes (groups of agent ids; a lone id is a group of one)
 CASES = [("cyclic_5.yaml", "ht1", "laplacian", [[1, 2, 3], [4], [5]]),
          ("path_5.yaml", "ht2", "laplacian", [[1, 3, 5], [2, 4]]),
          ("star_5.yaml", "gradient", "local", [[2, 3, 4, 5], [1]]),
@@ -16,30 +16,34 @@ CASES = [("cyclic_5.yaml", "ht1", "laplacian", [[1, 2, 3], [4], [5]]),
          ("random_9.yaml", "ht1", "laplacian", [[9, 1, 5], [2, 3, 4], [6, 7, 8]])]
 
 
-def group_core(s, ids):
-    return GroupCore([agent_config(agent_parameters(s, i)) for i in ids])
+CORES = {"straight_line": StraightLineCore, "numpy": GroupCore}
+
+
+def group_core(s, ids, kind="numpy"):
+    return CORES[kind](agent_configs(s, ids))
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("core", sorted(CORES))
 @pytest.mark.parametrize("graph, kind, error, processes", CASES,
                          ids=[f"{c[0][:-5]}-{c[1]}-{c[2]}-{len(c[3])}" for c in CASES])
 def test_groups_and_lone_agents_reproduce_the_network(scenario_file, graph, kind, error,
-                                                      processes):
-    """Processes exchange only what crosses between them (remote y and e), as the nodes do."""
+                                                      processes, core):
+    """Processes exchange only what crosses between them (remote y and e), as the nodes do;
+    a process of one agent is a group of one."""
     s = load_scenario(scenario_file("default", graph=graph, tuner={"kind": kind, "gamma": 2.0,
                                                                    "beta": 3.0, "mu": 0.05},
                                     adaptation={"error": error}, timing={"duration": 1.0}))
     traj = simulate(s)
-    groups = [group_core(s, ids) for ids in processes if len(ids) > 1]
-    lone = {ids[0]: AgentCore.from_scenario(s, ids[0]) for ids in processes if len(ids) == 1}
+    groups = [group_core(s, ids, core) for ids in processes]
     m = s.m
     y_rows, e_rows, u_rows, g_rows, theta_rows = [], [], [], [], []
     for k in range(s.timing.rounds + 1):
-        y = {i: c.output() for i, c in lone.items()}
+        y = {}
         for g in groups:
             y.update(zip(g.ids, g.outputs()))
         y_l = traj.y_leader[k]
-        e = {i: c.error({j: y[j] for j in c.in_neighbours}, y_l) for i, c in lone.items()}
+        e = {}
         for g in groups:
             e.update(zip(g.ids, g.errors([y[j] for j in g.remote_y], y_l)))
         last = k == s.timing.rounds
@@ -48,10 +52,6 @@ def test_groups_and_lone_agents_reproduce_the_network(scenario_file, graph, kind
             block = g.step(traj.r[k], [y[j] for j in g.remote_y], y_l,
                            [e[j] for j in g.remote_e], advance=not last)
             rows.update(zip(g.ids, block))
-        for i, c in lone.items():
-            rows[i] = np.array(c.step(traj.r[k], {j: y[j] for j in c.in_neighbours}, y_l,
-                                      {j: e[j] for j in c.out_neighbours},
-                                      advance=not last).values())
         y_rows.append([rows[i][0] for i in range(1, m + 1)])
         e_rows.append([rows[i][1] for i in range(1, m + 1)])
         u_rows.append([rows[i][2] for i in range(1, m + 1)])
@@ -91,7 +91,7 @@ def test_a_diverging_group_names_its_member(scenario_file):
 
 
 def test_a_topic_has_one_reader_per_stepped_process_and_one_per_lone_agent():
-    from netmrac.agent.group_driver import leader_block_readers, topic_readers
+    from netmrac.agent.rounds import leader_block_readers, topic_readers
     groups = [[1, 2, 3], [4, 5, 6], [7]]
     # agent 1's readers 2, 3 (its own process), 4, 5 (one process), 7 (alone)
     assert topic_readers(1, [2, 3, 4, 5, 7], groups, "sync", "none") == 2
@@ -119,7 +119,7 @@ def test_agents_of_one_process_must_share_their_timeline_and_controller(scenario
     refused in one line naming the node and the parameter (before any stepping)."""
     from types import SimpleNamespace
 
-    from netmrac.agent.group_driver import GroupDriver
+    from netmrac.agent.rounds import check_same_config
     from netmrac.base.errors import ConfigError
     s = load_scenario(scenario_file("default", graph="star_5.yaml"))
     params = [agent_parameters(s, i) for i in (1, 2)]
@@ -128,4 +128,4 @@ def test_agents_of_one_process_must_share_their_timeline_and_controller(scenario
              for i, p in zip((1, 2), params)]
     with pytest.raises(ConfigError, match=r"ros-params of agent_2: sync\.timeout: differs from "
                                           r"agent_1's.*the same value for every agent"):
-        GroupDriver(nodes, 60.0)
+        check_same_config(nodes)

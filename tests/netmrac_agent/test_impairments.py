@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from netmrac.agent.core import AgentCore
+from netmrac.agent.straight_line import StraightLineCore
 from netmrac.agent.impairments import (Impairments, Link, LinkImpairment, NetworkLinks,
                                        agent_links)
 from netmrac.base.errors import ConfigError
@@ -166,27 +166,29 @@ def test_a_seeded_impaired_run_is_reproducible(scenario_file, error):
 @pytest.mark.slow
 @pytest.mark.parametrize("error", ["local", "laplacian"])
 def test_node_cores_taking_inputs_through_links_reproduce_the_simulation(scenario_file, error):
-    """The API a ROS node uses (agent_links + Link.take before AgentCore.step) gives simulate()."""
+    """The API a ROS node uses (agent_links + Link.take before its core's step) gives
+    simulate()."""
     s = load_scenario(scenario_file("default", timing={"duration": 1.0},
                                     adaptation={"error": error},
                                     impairments={"seed": 2, "drop": 0.3, "delay": 1,
                                                  "random_delay": 3,
                                                  "silent": [{"agent": 2, "from": 0.5}]}))
     traj = simulate(s)
-    cores = {i: AgentCore.from_scenario(s, i) for i in s.graph.agent_ids}
-    links = {i: agent_links(s.impairments, i, in_neighbours=c.in_neighbours,
-                            hears_leader=c.hears_leader, out_neighbours=c.out_neighbours,
+    cores = {i: StraightLineCore.from_scenario(s, [i]) for i in s.graph.agent_ids}
+    hears_leader = {i: s.graph.leader_weight(i) > 0 for i in cores}
+    links = {i: agent_links(s.impairments, i, in_neighbours=c.remote_y,
+                            hears_leader=hears_leader[i], out_neighbours=c.remote_e,
                             delta=s.timing.delta) for i, c in cores.items()}
     for k in range(s.timing.rounds + 1):
-        y = {i: c.output() for i, c in cores.items()}
-        heard = {i: {j: links[i][("y", j)].take(k, y[j]) for j in c.in_neighbours}
+        y = {i: c.outputs()[0] for i, c in cores.items()}
+        heard = {i: [links[i][("y", j)].take(k, y[j]) for j in c.remote_y]
                  for i, c in cores.items()}
-        y_l = {i: links[i][("y", "leader")].take(k, traj.y_leader[k]) if c.hears_leader
-               else 0.0 for i, c in cores.items()}
-        e = {i: c.error(heard[i], y_l[i]) for i, c in cores.items()}
-        e_out = {i: {j: links[i][("e", j)].take(k, e[j]) for j in c.out_neighbours}
+        y_l = {i: links[i][("y", "leader")].take(k, traj.y_leader[k]) if hears_leader[i]
+               else 0.0 for i in cores}
+        e = {i: c.errors(heard[i], y_l[i])[0] for i, c in cores.items()}
+        e_out = {i: [links[i][("e", j)].take(k, e[j]) for j in c.remote_e]
                  for i, c in cores.items()}
         samples = {i: c.step(traj.r[k], heard[i], y_l[i], e_out[i],
-                             advance=k < s.timing.rounds) for i, c in cores.items()}
-        np.testing.assert_allclose([samples[i].y for i in sorted(samples)], traj.y[k],
+                             advance=k < s.timing.rounds)[0] for i, c in cores.items()}
+        np.testing.assert_allclose([samples[i][0] for i in sorted(samples)], traj.y[k],
                                    rtol=1e-12, atol=1e-12)

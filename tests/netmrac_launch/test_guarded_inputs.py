@@ -60,7 +60,7 @@ INTRUDER = textwrap.dedent("""\
 def _run_with_intruder(tmp_path: Path, name: str, kind: str, topic: str = "/agent_2/y"):
     """A 3-agent path (agent_3 hears agent_2) long enough to be running when the intruder,
     started once the leader says time starts, is discovered. Returns (code, output, run dir)."""
-    case = write_case(tmp_path, "path", 3, duration=60.0, delta=0.01)
+    case = write_case(tmp_path, "path", 3, duration=600.0, delta=0.01)
     (tmp_path / "intruder.py").write_text(INTRUDER)
     launcher = subprocess.Popen([sys.executable, "-m", "netmrac", "launch", str(case), "--out",
                                  str(tmp_path / "runs"), "--timeout", "10"],

@@ -54,7 +54,7 @@ GROUPED = [("cyclic", 4, "ht1", "laplacian", 2), ("star", 5, "ht2", "local", 5),
 @pytest.mark.parametrize("topology, m, tuner, error, group", GROUPED,
                          ids=[f"{c[0]}{c[1]}-{c[3]}-group{c[4]}" for c in GROUPED])
 def test_grouped_sync_run_equals_in_process(tmp_path, topology, m, tuner, error, group):
-    """Agents of one process stepped as one set (netmrac.agent.group_driver), coupled across
+    """Agents of one process stepped as one set (netmrac.agent.rounds), coupled across
     processes over DDS (y and, in the Laplacian form, e), a lone agent beside them."""
     scenario = load_scenario(write_case(tmp_path, topology, m, tuner=tuner, error=error))
     result = launch(scenario, LaunchOptions(out=tmp_path / "runs", group=group))

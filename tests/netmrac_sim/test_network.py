@@ -4,7 +4,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from netmrac.agent.core import AgentCore
+from netmrac.agent.straight_line import StraightLineCore
 from netmrac.base.errors import RunError
 from netmrac.model.scenario import load_scenario
 from netmrac.sim.network import simulate
@@ -144,24 +144,26 @@ def test_network_equals_an_independent_integration(scenario_file, graph, kind, e
 @pytest.mark.slow
 @pytest.mark.parametrize("graph, kind, error", CASES)
 def test_node_cores_reproduce_the_network(scenario_file, graph, kind, error):
-    """m AgentCores exchanging round values (what the ROS nodes do) equal the simulation."""
+    """m lone-agent cores exchanging round values (what the ROS nodes do) equal the
+    simulation."""
     s = load_scenario(scenario_file("default", graph=graph, tuner={"kind": kind, "gamma": 2.0,
                                                                    "beta": 3.0, "mu": 0.05},
                                     adaptation={"error": error},
                                     timing={"duration": 1.0}))
     traj = simulate(s)
-    cores = {i: AgentCore.from_scenario(s, i) for i in s.graph.agent_ids}
+    cores = {i: StraightLineCore.from_scenario(s, [i]) for i in s.graph.agent_ids}
+    p = traj.theta.shape[2]
     y_rows, theta_rows = [], []
     for k in range(s.timing.rounds + 1):
-        y = {i: c.output() for i, c in cores.items()}
-        e = {i: c.error({j: y[j] for j in c.in_neighbours}, traj.y_leader[k])
+        y = {i: c.outputs()[0] for i, c in cores.items()}
+        e = {i: c.errors([y[j] for j in c.remote_y], traj.y_leader[k])[0]
              for i, c in cores.items()}
         y_rows.append([y[i] for i in sorted(y)])
-        samples = {i: c.step(traj.r[k], {j: y[j] for j in c.in_neighbours}, traj.y_leader[k],
-                             {j: e[j] for j in c.out_neighbours}) for i, c in cores.items()}
-        theta_rows.append([samples[i].theta for i in sorted(samples)])
-        for i, smp in samples.items():
-            assert smp.e == pytest.approx(traj.e[k, i - 1], rel=1e-9, abs=1e-12)
+        samples = {i: c.step(traj.r[k], [y[j] for j in c.remote_y], traj.y_leader[k],
+                             [e[j] for j in c.remote_e])[0] for i, c in cores.items()}
+        theta_rows.append([samples[i][4:4 + p] for i in sorted(samples)])
+        for i, row in samples.items():
+            assert row[1] == pytest.approx(traj.e[k, i - 1], rel=1e-9, abs=1e-12)
     np.testing.assert_allclose(np.array(y_rows), traj.y, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(np.array(theta_rows), traj.theta, rtol=1e-12, atol=1e-12)
 
