@@ -42,7 +42,7 @@ from netmrac.wire.node_tools import (SIM_TIME_REFUSED, InputGuard, NodeFailure, 
                                      steady_timer, take_realtime_priority, wait_acked)
 from netmrac.wire.qos import coupling_qos, data_qos, latched_qos
 from netmrac.wire.timeline import delta_ns, round_of_stamp, stamp_of_round
-from netmrac.wire.waitloop import PASSIVE
+from netmrac.wire.waitloop import PASSIVE, entities_changed
 
 from netmrac.agent.core import sample_names
 from netmrac.agent.impairments import agent_links
@@ -308,6 +308,7 @@ class AgentNode(Node):
         # this node fires, before its callback -- one wake-up per round, not one per input
         for sub in self.subs:
             setattr(sub, PASSIVE, True)
+        entities_changed()
         driver.tick()
 
     # -- watchdog and shutdown ------------------------------------------------------------------

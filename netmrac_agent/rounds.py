@@ -311,23 +311,27 @@ class RoundDriver:
             self.y_in.pop(k, None)
             self.e_in.pop(k, None)
             self.last_progress = time.monotonic()
-            self._record(k, rows)
+            stamp = k * self.delta_ns
+            for node, row in zip(self.members, rows):
+                node.record(stamp, row)
             if last:
+                self._end_batch(k)
                 self._finish()
                 return
             self._next_round(k + 1)
+            # the listeners' next round waits for y(t_{k+1}); the recorder's batch does not
             self._publish_y(k + 1)
+            if k == self._batch_end:
+                self._end_batch(k)
 
-    def _record(self, k: int, rows) -> None:
-        stamp = k * self.delta_ns
-        for node, row in zip(self.members, rows):
-            node.record(stamp, row)
-        if k == self._batch_end:
-            for node in self.members:
-                node.send_batch(k)
-            self._batch_end = batch_end(k + 1, self.batch_size, self.rounds)
-            if k < self.rounds:
-                self._new_batch()
+    def _end_batch(self, k: int) -> None:
+        """Round k ends a batch: send every member's batch; at the next one, look again who
+        listens."""
+        for node in self.members:
+            node.send_batch(k)
+        self._batch_end = batch_end(k + 1, self.batch_size, self.rounds)
+        if k < self.rounds:
+            self._new_batch()
 
     def _next_round(self, k: int) -> None:
         """Round k is next: fail on a diverged state."""
@@ -407,11 +411,7 @@ class RoundDriver:
             node.record(stamp, [*row, *[ages[n] for n in plan], *extra])
         self.last_progress = now          # a batch goes out when whole, not at the idle flush
         if k == self._batch_end:
-            for node in self.members:
-                node.send_batch(k)
-            self._batch_end = batch_end(k + 1, self.batch_size, self.rounds)
-            if not last:
-                self._new_batch()
+            self._end_batch(k)
         if last:
             self._finish()
             return

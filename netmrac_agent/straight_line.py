@@ -276,13 +276,14 @@ class _Program:
 
 def round_source(fs: FollowerSet, layout: GroupLayout, dt: float, substeps: int) -> str:
     """Python source of ``outputs(q)``, ``errors(q, yl, yr)`` and
-    ``step(q, r, yl, yr, er, advance) -> (rows, finite)`` for the group's round.
+    ``step(q, r, yl, yr, er, advance) -> (rows, finite, y)`` for the group's round.
 
     ``yr``/``er``: the remote y and e in ``layout.remote_y``/``remote_e`` order. ``rows`` is a
     tuple of one list per member in :func:`netmrac.agent.core.sample_names` order (y, e, u, g,
     theta.., xi..) at the round's start; ``step`` then advances ``q`` in place by ``substeps``
-    RK4 steps of ``dt`` (not with ``advance`` false), and ``finite`` is False once a state has
-    left the finite range (|q| >= DIVERGENCE_BOUND, NaN).
+    RK4 steps of ``dt`` (not with ``advance`` false), ``finite`` is False once a state has
+    left the finite range (|q| >= DIVERGENCE_BOUND, NaN) and ``y`` holds the members' outputs
+    at the new state (None without ``advance``).
     """
     prog = _Program(fs, layout, dt)
     ns, npar, count, p = fs.ns, fs.gain_size, fs.count, fs.p
@@ -319,7 +320,7 @@ def round_source(fs: FollowerSet, layout: GroupLayout, dt: float, substeps: int)
         xi = [q[ns + npar + k] for k in agent] if fs.has_xi else []
         rows.append(f"[{y[a]}, {e[a]}, {u}, {g[a]}, {', '.join([q[ns + k] for k in agent] + xi)}]")
     sample = [*em.lines, f"rows = ({', '.join(rows)},)", "if not advance:",
-              "    return rows, True"]
+              "    return rows, True, None"]
     em.lines = []
     prog.rk4_finish(em, a1, consts)       # the first substep's stages 2-4
     first = em.lines
@@ -328,11 +329,13 @@ def round_source(fs: FollowerSet, layout: GroupLayout, dt: float, substeps: int)
         em.lines = []
         prog.rk4_finish(em, prog.rate(em, q, consts)[0], consts)
         loop = [f"for _ in range({substeps - 1}):", *("    " + ln for ln in em.lines)]
+    em.lines = []
+    y_next = prog.outputs(em, q)          # y at the next round, for the next publish
     bound = _num(DIVERGENCE_BOUND)
     finite = " and ".join(f"-{bound} < {qi} < {bound}" for qi in q)
     src += _function("step(q, r, yl, yr, er, advance)",
-                     [unpack, *sample, *first, *loop, f"q[:] = ({', '.join(q)},)",
-                      f"return rows, {finite}"])
+                     [unpack, *sample, *first, *loop, f"q[:] = ({', '.join(q)},)", *em.lines,
+                      f"return rows, {finite}, ({', '.join(y_next)},)"])
     return "\n".join(src) + "\n"
 
 
@@ -370,6 +373,7 @@ class StraightLineCore:
                                                    namespace["step"])
         self.q = fs.q0.tolist()          # the members' state, advanced in place
         self._finite = True
+        self._y = self._outputs(self.q)   # the outputs at q (step returns them with the state)
 
     @classmethod
     def from_scenario(cls, scenario, ids: Sequence[int]) -> "StraightLineCore":
@@ -379,7 +383,7 @@ class StraightLineCore:
 
     def outputs(self) -> tuple:
         """y_i of every member at the current round (Eq. 1)."""
-        return self._outputs(self.q)
+        return self._y
 
     def errors(self, y_remote: Sequence[float], y_leader: float) -> tuple:
         """e_i of every member at the current round (Eq. 3)."""
@@ -389,7 +393,9 @@ class StraightLineCore:
              e_remote: Sequence[float] = (), *, advance: bool = True) -> tuple:
         """Take round k's held inputs, return the members' round-k samples (a list each, in
         ``names`` order) and advance to round k + 1 (not with ``advance=False``)."""
-        rows, self._finite = self._step(self.q, r, y_leader, y_remote, e_remote, advance)
+        rows, self._finite, y = self._step(self.q, r, y_leader, y_remote, e_remote, advance)
+        if advance:
+            self._y = y
         return rows
 
     def diverged(self) -> int | None:

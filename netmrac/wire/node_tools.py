@@ -224,8 +224,11 @@ def steady_timer(node, period_s: float, callback: Callable[[], None]):
     start-up, realtime ticks) never follows /clock, whatever ``use_sim_time`` says."""
     from rclpy.clock import Clock, ClockType
 
-    return node.create_timer(period_s, callback,
-                             clock=Clock(clock_type=ClockType.STEADY_TIME))
+    from netmrac.wire.waitloop import entities_changed
+
+    timer = node.create_timer(period_s, callback, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    entities_changed()
+    return timer
 
 
 def say(node, text: str, *, level: str = "info") -> None:
@@ -264,7 +267,10 @@ class InputGuard:
         self.values_at = self.size - TAIL - 8 * n_values
         self.middle = bytes(template[12:self.values_at])
         self.tail = bytes(template[-TAIL:])
-        self.values = struct.Struct(f"<{n_values}d")
+        # the whole sample in one unpack: encapsulation, stamp, the fixed middle (frame_id,
+        # names, the position count), the values, the closing empty arrays
+        self.layout = struct.Struct(f"<4siI{self.values_at - 12}s{n_values}d{TAIL}s")
+        self.n_values = n_values
         self.unnamed_since: float | None = None
 
     def check(self, data) -> tuple[float, ...]:
@@ -274,14 +280,15 @@ class InputGuard:
     def sample(self, data) -> tuple[int, tuple[float, ...]]:
         """(header.stamp in ns, values) of ``data``; NodeFailure unless it is a well-formed
         sample of the sender."""
-        if len(data) == self.size and data[:4] == self.head and \
-                data[12:self.values_at] == self.middle and data[-TAIL:] == self.tail:
-            sec, nsec = _STAMP.unpack_from(data, 4)
-            values = self.values.unpack_from(data, self.values_at)
-            if sec >= 0 and nsec < 1_000_000_000 and all(map(math.isfinite, values)):
-                return sec * 1_000_000_000 + nsec, values
-            self.reject(f"a stamp of {sec} s {nsec} ns" if sec < 0 or nsec >= 1_000_000_000
-                        else f"non-finite values {values}")
+        if len(data) == self.size:
+            fields = self.layout.unpack(data)
+            head, sec, nsec, middle = fields[:4]
+            values = fields[4:-1]
+            if head == self.head and middle == self.middle and fields[-1] == self.tail:
+                if sec >= 0 and nsec < 1_000_000_000 and all(map(math.isfinite, values)):
+                    return sec * 1_000_000_000 + nsec, values
+                self.reject(f"a stamp of {sec} s {nsec} ns" if sec < 0 or nsec >= 1_000_000_000
+                            else f"non-finite values {values}")
         self.reject(_sample_problem(bytes(data), self.sender))
 
     def reject(self, problem: str):

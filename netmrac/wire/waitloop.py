@@ -1,10 +1,12 @@
 """A lean single-threaded spin loop for netmrac nodes: one wait set, drain every ready input.
 
 rclpy's executors rebuild their wait set and run a generator per callback; on these 2-core
-machines that overhead dominates a lockstep round (docs/lockstep-study.md: ~3x the CPU per
-message). This loop waits on all subscriptions and timers of the given nodes, then takes every
-queued message of each ready subscription (raw or typed, as the subscription was created) and
-calls its callback, and calls due timers. It uses rclpy's own wait-set binding (the calls
+machines that overhead dominates a lockstep round (docs/decisions.md). This loop keeps the
+entities of its nodes in plain lists (looked up again only every :data:`REFRESH_S` or when a
+netmrac timer is created, :func:`entities_changed`), re-adds them to one wait set per wake-up
+(rcl's wait sets forget what was not ready), asks the wait set which entries are ready by
+index, takes every queued message of a ready subscription (raw or typed, as it was created)
+and calls its callback, and calls due timers. It uses rclpy's own wait-set binding (the calls
 ``rclpy.executors`` makes), so it is tied to the pinned rclpy version; set
 ``NETMRAC_EXECUTOR=single`` to fall back to the SingleThreadedExecutor.
 """
@@ -24,92 +26,106 @@ PASSIVE = "netmrac_passive"
 timer of its node fires, before the timer's callback (a real-time node takes its held inputs
 at its tick; in a group, only the ticking node's inputs are taken)."""
 
+_CHANGED = [False]
+
+
+def entities_changed() -> None:
+    """Tell a running loop that a node created or cancelled a timer or marked a subscription
+    :data:`PASSIVE`: it looks its entities up again before its next wait."""
+    _CHANGED[0] = True
+
 
 def spin_until(nodes: list, done: Callable[[], bool], context, *,
                min_period_s: float = 0.0) -> None:
     """Serve ``nodes`` until ``done()``; raise ExternalShutdownException on shutdown.
 
+    ``done()`` is asked before the first wait and after every wake-up that ran a callback.
     ``min_period_s`` > 0 lets at least that long pass between two wake-ups, so that a node off
-    the critical path (the recorder) takes its messages in batches instead of one by one.
+    the critical path (the recorder) takes its messages in batches instead of one by one (it then drains every
+    ready subscription; otherwise each wake-up takes one message per ready subscription).
 
-    Per wake-up the loop does only what a round needs: the entities are looked up every
-    :data:`REFRESH_S` and at once when a timer is created (cancelled timers are left out at
-    every wake-up), and the parameter services (``ros2 param``; seven per node) join the wait
-    set at most every :data:`SERVICE_PERIOD_S` -- they nearly double the cost of a wait
+    The parameter services (``ros2 param``; seven per node) join the wait set at most every
+    :data:`SERVICE_PERIOD_S` -- they nearly double the cost of a wait
     (``benchmarks/bench_node_path.py``); a request then waits at most about
     :data:`MAX_WAIT_NS`. A subscription marked :data:`PASSIVE` is left out of the wait set and
-    drained when a timer of its node fires, just before the timer's callback (the mark is read
-    at the same look-ups).
+    drained when a timer of its node fires, just before the timer's callback.
     """
-    shapes: dict[bool, tuple] = {}
-    wait_sets: dict[bool, object] = {}
-    refresh_at = 0.0
-    services_at = 0.0
-    woke = 0.0
-    subs: list = []
-    services: list = []
-    timers: list = []
     monotonic, sleep = time.monotonic, time.sleep
-    timer_count = -1
-    while not done():
+    ok = context.ok
+    wait_sets: dict[tuple, object] = {}
+    subs: list = []          # (handle, take, msg_type, raw, callback)
+    timers: list = []        # (timer, handle, passive subscriptions of its node)
+    services: list = []      # (service, handle)
+    refresh_at = services_at = woke = 0.0
+    drain = min_period_s > 0
+    if done():
+        return
+    while True:
         now = monotonic()
-        count = sum(len(n._timers) for n in nodes)     # rclpy keeps them in Node._timers
-        if now >= refresh_at or count != timer_count:      # nodes create their entities up front
+        if now >= refresh_at or _CHANGED[0]:
+            _CHANGED[0] = False
             refresh_at = now + REFRESH_S
-            timer_count = count
             subs, timers = [], []
             for n in nodes:
                 passive = []          # this node's inputs that its timers take
                 for s in n.subscriptions:
-                    entry = (s.handle, s.handle.pointer, s.handle.take_message, s.msg_type,
-                             s.raw, s.callback)
+                    entry = (s.handle, s.handle.take_message, s.msg_type, s.raw, s.callback)
                     (passive if getattr(s, PASSIVE, False) else subs).append(entry)
-                timers += [(t, t.handle, t.handle.pointer, passive) for t in n.timers]
+                timers += [(t, t.handle, passive) for t in n.timers if not t.is_canceled()]
             services = [(s, s.handle) for n in nodes for s in n.services]
-        live_timers = [entry for entry in timers if not entry[0].is_canceled()] \
-            if timers else timers
+            sub_handles = [entry[0] for entry in subs]
+            timer_handles = [entry[1] for entry in timers]
         with_services = bool(services) and now >= services_at
-        shape = (len(subs), len(live_timers), len(services) if with_services else 0)
-        if shapes.get(with_services) != shape:
-            shapes[with_services] = shape
-            wait_sets[with_services] = _rclpy.WaitSet(shape[0], 0, shape[1], 0, shape[2], 0,
-                                                      context.handle)
-        wait_set = wait_sets[with_services]
+        shape = (len(subs), len(timers), len(services) if with_services else 0)
+        wait_set = wait_sets.get(shape)
+        if wait_set is None:
+            wait_set = wait_sets[shape] = _rclpy.WaitSet(shape[0], 0, shape[1], 0, shape[2], 0,
+                                                         context.handle)
         if min_period_s and now - woke < min_period_s:
             sleep(min_period_s - (now - woke))
         wait_set.clear_entities()
-        for entry in subs:
-            wait_set.add_subscription(entry[0])
-        for entry in live_timers:
-            wait_set.add_timer(entry[1])
+        add = wait_set.add_subscription
+        for handle in sub_handles:
+            add(handle)
+        add = wait_set.add_timer
+        for handle in timer_handles:
+            add(handle)
         if with_services:
             services_at = now + SERVICE_PERIOD_S
+            add = wait_set.add_service
             for _, handle in services:
-                wait_set.add_service(handle)
+                add(handle)
         wait_set.wait(MAX_WAIT_NS)
         woke = monotonic()
-        if not context.ok():
+        if not ok():
             raise ExternalShutdownException()
-        if live_timers:
-            ready_timers = wait_set.get_ready_entities("timer")
-            if ready_timers:
-                for t, handle, pointer, passive in live_timers:
-                    if pointer in ready_timers and handle.is_timer_ready():
-                        for _, _, take, msg_type, raw, callback in passive:   # held inputs
-                            while (taken := take(msg_type, raw)) is not None:
-                                callback(taken[0])
-                        handle.call_timer()
-                        t.callback()
+        ready = wait_set.is_ready
+        ran = False
+        for index, (t, handle, passive) in enumerate(timers):
+            if ready("timer", index) and handle.is_timer_ready():
+                for _, take, msg_type, raw, callback in passive:     # held inputs
+                    while (taken := take(msg_type, raw)) is not None:
+                        callback(taken[0])
+                handle.call_timer()
+                t.callback()
+                ran = True
         if with_services:
-            ready_services = wait_set.get_ready_entities("service")
-            for srv, handle in services:
-                if handle.pointer in ready_services:
+            for index, (srv, handle) in enumerate(services):
+                if ready("service", index):
                     request, header = handle.service_take_request(srv.srv_type.Request)
                     if header is not None:
                         srv.send_response(srv.callback(request, srv.srv_type.Response()),
                                           header)
-        ready_subs = wait_set.get_ready_entities("subscription")
-        for _, pointer, take, msg_type, raw, callback in subs:
-            if pointer in ready_subs:
-                while (taken := take(msg_type, raw)) is not None:
+        for index, (_, take, msg_type, raw, callback) in enumerate(subs):
+            # one message per ready subscription and wake-up: the wait set is level
+            # triggered, so a queue with more wakes the next wait at once, and in lockstep a
+            # ready queue mostly holds one message (draining it would cost a take that
+            # finds nothing, every round)
+            if ready("subscription", index):
+                taken = take(msg_type, raw)
+                while taken is not None:
                     callback(taken[0])
+                    ran = True
+                    taken = take(msg_type, raw) if drain else None
+        if ran and done():
+            return
