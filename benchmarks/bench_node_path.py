@@ -5,10 +5,11 @@ Builds one real ``AgentNode`` (agent 5 of the m = 13 star, Delta = dt = 1 ms, in
 ROS domain, nothing subscribed) and feeds it round after round the bytes its subscriptions
 would take: the leader's blocks and the two neighbours' y samples. Prints the CPU time, per round:
 
-* ``core.step`` alone (the mathematics: Eqs. 13-22 and one RK4 step) and its RK4 part, hot
-  and cold (each call after a sweep over 32 MB, as when other processes ran on the core
-  between two rounds: in a run with a process per agent every round starts cold);
-* the same round of all 13 agents as one set (``GroupCore.step``: a process of ``--group 13``);
+* ``core.step`` alone (the mathematics: Eqs. 13-22 and one RK4 step), the generated
+  straight-line core the node uses and the numpy FollowerSet it is generated from, hot and
+  cold (each call after a sweep over 32 MB, as when other processes ran on the core between
+  two rounds: in a run with a process per agent every round starts cold);
+* the same round of all 13 agents as one set (a process of ``--group 13``);
 * the node's whole path (guards, inbox, the step, y publish, batches to the recorder) and the
   same path with the step stubbed out;
 * one wake-up of the spin loop's wait set (netmrac.wire.waitloop) with and without the seven
@@ -30,14 +31,12 @@ import numpy as np
 import yaml
 
 import netmrac as nm
-from netmrac.agent.group import GroupCore
-from netmrac.agent.params import agent_config, agent_parameters, without_empty_lists
+from netmrac.agent.params import agent_configs, agent_parameters, without_empty_lists
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import run_cli
 from netmrac.graph.generators import make_graph
 from netmrac.launch.domains import reserve_domain
 from netmrac.launch.environment import child_environment
-from netmrac.model.impairments import Input
 from netmrac.wire.batch import BatchCodec, batch_rounds
 from netmrac.wire.codec import SampleCodec
 from netmrac.wire.timeline import delta_ns, stamp_of_round
@@ -82,59 +81,58 @@ def main() -> int:
             agent_parameters(scenario, AGENT))}}))
         import rclpy
         from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-
-        from netmrac.agent.core import AgentCore
-        from netmrac.agent.node import AgentNode
+        from netmrac.agent.group import GroupCore
+        from netmrac.agent.node import hosted_nodes
+        from netmrac.agent.straight_line import StraightLineCore
 
         rclpy.init(args=["bench", "--ros-args", "--params-file", str(params)])
         try:
-            core = AgentCore.from_scenario(scenario, AGENT)
-            y_nb = {j: 0.1 for j in core.in_neighbours}
-            print(f"agent {AGENT} of the m = 13 star: hears {core.in_neighbours} and the leader, "
+            configs = agent_configs(scenario, [AGENT])
+            core, numpy_core = StraightLineCore(configs), GroupCore(configs)
+            y_nb = [0.1] * len(core.remote_y)
+            print(f"agent {AGENT} of the m = 13 star: hears {core.remote_y} and the leader, "
                   f"{core.set.nq} states, {n} rounds")
-            step_us = per_call_us(lambda: core.step(0.5, y_nb, 0.3, {}), n)
-            rk4_us = per_call_us(core.set.stepper(scenario.timing.dt).step, n)
-            cold_step_us = cold_per_call_us(lambda: core.step(0.5, y_nb, 0.3, {}), n // 4)
-            # the same round for all 13 agents of one process (--group 13, GroupDriver)
-            group = GroupCore([agent_config(agent_parameters(scenario, i))
-                               for i in scenario.graph.agent_ids])
+            step_us = per_call_us(lambda: core.step(0.5, y_nb, 0.3), n)
+            cold_step_us = cold_per_call_us(lambda: core.step(0.5, y_nb, 0.3), n // 4)
+            numpy_us = per_call_us(lambda: numpy_core.step(0.5, y_nb, 0.3), n)
+            cold_numpy_us = cold_per_call_us(lambda: numpy_core.step(0.5, y_nb, 0.3), n // 4)
+            # the same round for all 13 agents of one process (--group 13)
+            group = StraightLineCore(agent_configs(scenario, scenario.graph.agent_ids))
             group_us = per_call_us(lambda: group.step(0.5, [], 0.3), n)
 
-            node = AgentNode(AGENT)
+            (node,) = hosted_nodes([AGENT])
             node.started = True
+            driver = node.driver
             dns, size = delta_ns(scenario.timing.delta), batch_rounds(node.cfg.window)
             leader = BatchCodec("leader", ["r", "y"])
-            codecs = {j: SampleCodec(f"agent_{j}", ["y"]) for j in node.core.in_neighbours}
+            codecs = [SampleCodec(f"agent_{j}", ["y"]) for j in driver.core.remote_y]
+            inputs = {s.topic_name: s.callback for s in node.subs}
+            on_block = inputs["/netmrac/leader_block"]
+            on_y = [inputs[f"/agent_{j}/y"] for j in driver.core.remote_y]
             feed = []
             for k in range(n):
                 if k % size == 0:
-                    rows = min(size, node.rounds + 1 - k)
-                    feed.append((None, leader.encode(stamp_of_round(k, dns), [[0.5, 0.3]] * rows)))
-                feed += [(Input("y", j), c.encode(stamp_of_round(k, dns), [0.1]))
-                         for j, c in codecs.items()]
+                    rows = min(size, driver.rounds + 1 - k)
+                    feed.append((on_block, leader.encode(stamp_of_round(k, dns),
+                                                         [[0.5, 0.3]] * rows)))
+                feed += [(cb, c.encode(stamp_of_round(k, dns), [0.1]))
+                         for cb, c in zip(on_y, codecs)]
 
             def play():
-                for key, data in feed:
-                    if key is None:
-                        node._on_leader_block(data)
-                    else:
-                        node._on_input(key, data)
+                for callback, data in feed:
+                    callback(data)
 
             path_us = per_call_us(play, 1) / n
-            sample = node.core.step(0.5, y_nb, 0.3, {}, advance=False)
-
-            def stub(*_, advance=True, **__):
-                node.core.round += int(advance)
-                return sample
-            node.core.round, node.finished, node.e_sent = 0, False, -1
-            node.inbox.clear(), node.heard.clear(), node.batch.clear()
-            node.core.step = stub
+            sample = core.step(0.5, y_nb, 0.3, advance=False)
+            driver.core.step = lambda *_, advance=True, **__: sample
+            driver.round, driver.finished = 0, False
+            driver.ahead.clear(), driver.y_in.clear()
             stub_us = per_call_us(play, 1) / n
 
             subs = [s.handle for s in node.subscriptions]
             for t in node.timers:          # a due timer would end every wait at once
                 t.cancel()
-            timers = [node.create_timer(3600.0, lambda: None).handle for _ in range(3)]
+            timers = [node.create_timer(3600.0, lambda: None).handle for _ in range(2)]
             services = [s.handle for s in node.services]
 
             def waits(with_services: bool):
@@ -152,18 +150,20 @@ def main() -> int:
                         for h in services:
                             ws.add_service(h)
                     ws.wait(0)
-                    ws.get_ready_entities("subscription")
-                    ws.get_ready_entities("timer")
-                    if with_services:
-                        ws.get_ready_entities("service")
+                    for i in range(len(subs)):
+                        ws.is_ready("subscription", i)
+                    for i in range(len(timers)):
+                        ws.is_ready("timer", i)
                 return per_call_us(wake, n)
             wait_plain, wait_services = waits(False), waits(True)
             node.destroy_node()
         finally:
             rclpy.shutdown()
-    rows = [("core.step (the mathematics)", step_us), ("  of which one RK4 step", rk4_us),
-            ("core.step with cold caches (after a 32 MB sweep)", cold_step_us),
-            ("GroupCore.step, all 13 agents of a process", group_us),
+    rows = [("core.step, straight line (the node's)", step_us),
+            ("  with cold caches (after a 32 MB sweep)", cold_step_us),
+            ("core.step, numpy FollowerSet (the reference)", numpy_us),
+            ("  with cold caches (after a 32 MB sweep)", cold_numpy_us),
+            ("straight-line step, all 13 agents of a process", group_us),
             ("  per agent", group_us / 13),
             ("node path per round, with the step", path_us),
             ("node path per round, step stubbed", stub_us),

@@ -74,13 +74,16 @@ def build(out: Path) -> Path:
     return binary
 
 
-def run_case(kind: str, binary: Path, m: int, rounds: int, work_us: float, tmp: Path) -> dict:
-    """m agent processes of ``kind`` (c | rclpy) exchanging y for ``rounds`` rounds."""
+def run_case(kind: str, binary: Path, m: int, rounds: int, work_us: float, tmp: Path,
+             transport: str = "udp") -> dict:
+    """m agent processes of ``kind`` (c | rclpy) exchanging y for ``rounds`` rounds, over the
+    Fast DDS ``transport`` of a netmrac run (udp, or default: shared memory + UDP)."""
     graph = make_graph("star", m)
     heard = {i: sorted(j for j in graph.weights[i] if j != "leader") for i in range(1, m + 1)}
     listeners = {i: sum(i in heard[k] for k in heard) for i in heard}
     with reserve_domain() as domain:
-        env = child_environment(domain.domain_id, log_dir=tmp / f"log-{kind}-{m}")
+        env = child_environment(domain.domain_id, log_dir=tmp / f"log-{kind}-{m}",
+                                transport=transport)
         env["LD_LIBRARY_PATH"] = os.pathsep.join(str(p) for p in _library_dirs())
         procs = []
         for i in range(1, m + 1):

@@ -1,21 +1,28 @@
 #!/usr/bin/env python3
 """Benchmark the distributed runtime (real processes, real DDS), side by side in one sitting.
 
-Sync mode, for m = 5 and 13 with a process per agent, m = 13 with ``--group 13`` and m = 100
-grouped: rounds/s (from the bag: recorder receive times of the first and last round, so
-start-up is excluded), CPU per round summed over every node process (``getrusage`` of the
-children, from two launches of different lengths so that start-up cancels) and UDP datagrams
-per round (``/proc/net/snmp`` OutDatagrams, the same difference; the count is system-wide, so
-other programs on the machine add noise), and the per-process / grouped rate ratio at m = 13.
-With ``--long`` also the wall time of an m = 13, T = 50 s, Delta = 1 ms run, launch to printed
-norms; with ``--realtime`` the capacity table (missed share, p50/p99 age of neighbour data) for
-m = 5 and 13, a process per agent and grouped, at Delta = 10, 5, 2 and 1 ms (``--rt-priority N``:
-the agents under SCHED_FIFO, as ``launch --rt-priority``).
+``--all`` prints the one table of the lean-round work in one sitting: the exchange floors of
+``bench_rcl_floor.py`` (C and rclpy, m = 5 and 13), the sync cases with their ratios to the
+floors of the same m, the m = 13, T = 50 s run end to end and the real-time capacity table.
+
+Sync mode, for m = 5 and 13 with a process per agent (Delta = dt = 1 ms, and the default
+scenario's Delta = 5 ms), m = 13 with ``--group 13`` and m = 100 grouped: rounds/s (from the
+bag: recorder receive times of the first and last round, so start-up is excluded), CPU per
+round summed over every node process (``getrusage`` of the children, from two launches of
+different lengths so that start-up cancels) and UDP datagrams per round (``/proc/net/snmp``
+OutDatagrams, the same difference; the count is system-wide, so other programs on the machine
+add noise), and the per-process / grouped rate ratio at m = 13. With ``--long`` also the wall
+time of an m = 13, T = 50 s, Delta = 1 ms run, launch to printed norms; with ``--realtime`` the
+capacity table (missed share, p50/p99 age of neighbour data) for m = 5 and 13, a process per
+agent and grouped, at Delta = 10, 5, 2 and 1 ms (``--rt-priority N``: the agents under
+SCHED_FIFO, as ``launch --rt-priority``). ``--transport default`` runs the nodes with Fast
+DDS's shared memory beside UDP (netmrac.launch.fastdds).
 """
 from __future__ import annotations
 
 import contextlib
 import io
+import os
 import resource
 import tempfile
 import time
@@ -72,6 +79,9 @@ def rounds_per_second(bag: Path, rounds: int) -> float:
     return rounds / max(span * 1e-9, 1e-9)
 
 
+TRANSPORT = {"name": "udp"}     # --transport: the Fast DDS transports of every launch
+
+
 def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool = True,
                rt_priority: int = 0) -> dict:
     """One launch: exit code, wall (launch to printed norms), children CPU and datagrams."""
@@ -80,7 +90,8 @@ def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool 
     sink = io.StringIO()
     with contextlib.redirect_stdout(sink) if quiet else contextlib.nullcontext():
         result = launch(with_texts(s), LaunchOptions(mode=mode, out=out, group=group,
-                                                     rt_priority=rt_priority))
+                                                     rt_priority=rt_priority,
+                                                     transport=TRANSPORT["name"]))
     wall = time.perf_counter() - t0
     in1, out1 = udp_datagrams()
     row = {"code": result.code, "wall": wall, "cpu": children_cpu() - cpu0,
@@ -91,9 +102,11 @@ def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool 
     return row
 
 
-def sync_case(label: str, m: int, group: int, rounds: tuple[int, int], out: Path) -> dict:
+def sync_case(label: str, m: int, group: int, rounds: tuple[int, int], out: Path,
+              delta: float = 0.001) -> dict:
     """Two launches of rounds[0] and rounds[1] rounds; per-round figures from the difference."""
-    short, long_ = (one_launch(scenario(m, r * 0.001, 0.001), out, group=group) for r in rounds)
+    short, long_ = (one_launch(scenario(m, r * delta, delta), out, group=group)
+                    for r in rounds)
     row = {"label": label, "code": max(short["code"], long_["code"], key=abs)}
     d = long_["rounds"] - short["rounds"]
     row["cpu_ms"] = 1e3 * (long_["cpu"] - short["cpu"]) / d
@@ -151,8 +164,43 @@ def realtime_cases(text: str) -> list[tuple[int, int, float]]:
     return cases
 
 
+FLOORS = {}     # (kind, m) -> CPU ms per round of bench_rcl_floor, this sitting
+
+
+def floors(ms: list[int], rounds: int) -> None:
+    """The C and rclpy exchange floors (bench_rcl_floor.py) for each m, printed and kept."""
+    import bench_rcl_floor
+
+    with tempfile.TemporaryDirectory(prefix="netmrac-floor-") as tmp:
+        binary = bench_rcl_floor.build(Path(tmp))
+        print(f"{'floor':34s} {'':4s} {'rounds/s':>9s} {'CPU/round':>10s} "
+              f"{'dgrams out/round':>17s} {'in/round':>9s}", flush=True)
+        for m in ms:
+            for kind in ("c", "rclpy"):
+                row = bench_rcl_floor.run_case(kind, binary, m, rounds, 0.0, Path(tmp),
+                                              TRANSPORT["name"])
+                FLOORS[(kind, m)] = row["cpu_ms"]
+                print(f"{kind + ' exchange floor, m=' + str(m):34s} {'':4s} "
+                      f"{row['rounds_per_s']:9.0f} {row['cpu_ms']:7.2f} ms "
+                      f"{row['dgram_out']:17.1f} {row['dgram_in']:9.1f}", flush=True)
+
+
+def ratios(m: int, cpu_ms: float) -> str:
+    """`` = 2.8 x C floor, 1.3 x rclpy floor`` for a sync case of m agents (when measured)."""
+    parts = [f"{cpu_ms / FLOORS[(kind, m)]:.2f} x {name} floor"
+             for kind, name in (("c", "C"), ("rclpy", "rclpy")) if (kind, m) in FLOORS]
+    return ("  = " + ", ".join(parts)) if parts else ""
+
+
 def main() -> int:
     parser = ArgumentParser(prog="bench_ros.py", description=__doc__.splitlines()[0])
+    parser.add_argument("--all", action="store_true",
+                        help="floors, sync cases, --long and --realtime in one sitting")
+    parser.add_argument("--floors", action="store_true",
+                        help="first the C and rclpy exchange floors (bench_rcl_floor.py) of "
+                             "m = 5 and 13; the sync rows then print their ratios to them")
+    parser.add_argument("--floor-rounds", type=int, default=3000,
+                        help="rounds of each floor run (default 3000)")
     parser.add_argument("--rounds", type=int, nargs=2, default=[2000, 6000],
                         help="rounds of the two launches of a sync case")
     parser.add_argument("--long", action="store_true", help="also m = 13, T = 50 s, 1 ms")
@@ -167,30 +215,44 @@ def main() -> int:
     parser.add_argument("--rt-priority", type=int, default=0,
                         help="real-time cases: launch --rt-priority N (SCHED_FIFO agents)")
     parser.add_argument("--skip-sync", action="store_true", help="only --long / --realtime")
-    parser.add_argument("--cases", default="5p,13p,13g,100g",
-                        help="sync cases: 5p, 13p (a process per agent), 13g (--group 13), "
-                             "100g (--group 10)")
+    parser.add_argument("--cases", default="5p,13p,13p5,13g,100g",
+                        help="sync cases: 5p, 13p (a process per agent, Delta = 1 ms), 13p5 "
+                             "(the same at the default scenario's Delta = 5 ms), 13g "
+                             "(--group 13), 100g (--group 10)")
+    parser.add_argument("--transport", choices=("udp", "default"), default="udp",
+                        help="Fast DDS transports of the nodes: udp (netmrac's default) or "
+                             "default (shared memory + UDP)")
     args = parser.parse_args()
+    TRANSPORT["name"] = args.transport
+    if args.all:
+        args.floors = args.long = args.realtime = True
     r1, r2 = args.rounds
+    print(f"netmrac benchmark sitting {time.strftime('%Y-%m-%d %H:%M')}, load average "
+          f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}, transport {args.transport}",
+          flush=True)
     with tempfile.TemporaryDirectory(prefix="netmrac-bench-") as tmp:
         out = Path(tmp)
+        if args.floors and not args.skip_sync:
+            floors([5, 13], args.floor_rounds)
         if not args.skip_sync:
             t0 = time.perf_counter()
             simulate(scenario(13, r2 * 0.001, 0.001))
             print(f"in-process m=13, {r2} rounds: {time.perf_counter() - t0:.2f} s", flush=True)
-            table = {"5p": ("sync m=5, a process per agent", 5, 0, (r1, r2)),
-                     "13p": ("sync m=13, a process per agent", 13, 0, (r1, r2)),
-                     "13g": ("sync m=13, --group 13", 13, 13, (r1, r2)),
-                     "100g": ("sync m=100, --group 10", 100, 10, (r1 // 4, r2 // 4))}
+            table = {"5p": ("sync m=5, a process per agent", 5, 0, (r1, r2), 0.001),
+                     "13p": ("sync m=13, a process per agent", 13, 0, (r1, r2), 0.001),
+                     "13p5": ("sync m=13, per process, Delta=5ms", 13, 0, (r1 // 2, r2 // 2),
+                              0.005),
+                     "13g": ("sync m=13, --group 13", 13, 13, (r1, r2), 0.001),
+                     "100g": ("sync m=100, --group 10", 100, 10, (r1 // 4, r2 // 4), 0.001)}
             rows = {}
             print(f"{'case':34s} {'exit':>4s} {'rounds/s':>9s} {'CPU/round':>10s} "
                   f"{'dgrams out/round':>17s} {'in/round':>9s}", flush=True)
             for key in args.cases.split(","):
-                label, m, group, rounds = table[key]
-                rows[key] = row = sync_case(label, m, group, rounds, out)
+                label, m, group, rounds, delta = table[key]
+                rows[key] = row = sync_case(label, m, group, rounds, out, delta)
                 print(f"{label:34s} {row['code']:4d} {row['rounds_per_s']:9.0f} "
-                      f"{row['cpu_ms']:7.2f} ms {row['dgram_out']:17.1f} {row['dgram_in']:9.1f}",
-                      flush=True)
+                      f"{row['cpu_ms']:7.2f} ms {row['dgram_out']:17.1f} {row['dgram_in']:9.1f}"
+                      f"{ratios(m, row['cpu_ms'])}", flush=True)
             if "13p" in rows and "13g" in rows:
                 print(f"m=13 per process / --group 13: "
                       f"{rows['13p']['rounds_per_s'] / rows['13g']['rounds_per_s']:.2f} x rate, "

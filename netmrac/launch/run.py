@@ -45,6 +45,7 @@ class LaunchOptions:
     extra_env: dict = field(default_factory=dict)
     ready_timeout: float = READY_TIMEOUT   # s per start attempt of a node (then one retry)
     rt_priority: int = 0    # realtime: SCHED_FIFO priority of the agents' ticks; 0 = normal
+    transport: str = "udp"  # Fast DDS transports of the nodes (netmrac.launch.fastdds)
 
 
 @dataclass
@@ -237,7 +238,7 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                                 groups=groups)
     py = sys.executable
     env = child_environment(domain.domain_id, log_dir=run_dir / "logs" / "ros",
-                            discovery=opts.discovery)
+                            discovery=opts.discovery, transport=opts.transport)
     env.update(opts.extra_env)
     _write_environment(run_dir / "logs" / "environment.json", env)
     print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
