@@ -85,6 +85,27 @@ def main() -> int:
         raw_count = sum(1 for _ in netmrac.bag.read_raw(bag_dir))
         _report("raw", raw_count, t0, c0, "read_raw iteration")
 
+        # the standard reader of the same file (docs/decisions.md): mcap's own, record by record
+        from mcap.reader import make_reader
+
+        from netmrac.wire.codec import SampleDecoder
+        (mcap_file,) = bag_dir.glob("*.mcap")
+        t0, c0 = time.perf_counter(), time.process_time()
+        with open(mcap_file, "rb") as fh:
+            count = sum(1 for _ in make_reader(fh).iter_messages())
+        _report("mcap.reader", count, t0, c0, "mcap.reader iter_messages, no decoding")
+        t0, c0 = time.perf_counter(), time.process_time()
+        decoders: dict = {}
+        values: dict = {}
+        with open(mcap_file, "rb") as fh:
+            for _, channel, message in make_reader(fh).iter_messages():
+                decoder = decoders.get(channel.topic) or decoders.setdefault(channel.topic,
+                                                                             SampleDecoder())
+                values.setdefault(channel.topic, []).append(decoder.values(message.data))
+        stacked = {topic: np.vstack(rows) for topic, rows in values.items()}
+        _report("mcap+dec", sum(len(v) for v in stacked.values()), t0, c0,
+                "mcap.reader + netmrac's value decoder, columns stacked")
+
         _check_sample(columns, data, rng)
     return 0
 
@@ -92,7 +113,7 @@ def main() -> int:
 def _report(what: str, count: int, wall0: float, cpu0: float, note: str) -> None:
     """Print throughput by wall-clock time and by this process's CPU time (robust to load)."""
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
-    print(f"{what + ':':8}{count / wall:11,.0f} msgs/s wall ({wall:6.2f} s), "
+    print(f"{what + ':':13}{count / wall:11,.0f} msgs/s wall ({wall:6.2f} s), "
           f"{count / cpu:11,.0f} msgs/s CPU ({cpu:6.2f} s)  [{note}]")
 
 

@@ -79,7 +79,7 @@ def rounds_per_second(bag: Path, rounds: int) -> float:
     return rounds / max(span * 1e-9, 1e-9)
 
 
-TRANSPORT = {"name": "udp"}     # --transport: the Fast DDS transports of every launch
+TRANSPORT = {"name": "udp", "executor": ""}   # --transport, --executor of every launch
 
 
 def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool = True,
@@ -91,7 +91,8 @@ def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool 
     with contextlib.redirect_stdout(sink) if quiet else contextlib.nullcontext():
         result = launch(with_texts(s), LaunchOptions(mode=mode, out=out, group=group,
                                                      rt_priority=rt_priority,
-                                                     transport=TRANSPORT["name"]))
+                                                     transport=TRANSPORT["name"],
+                                                     extra_env=_executor_env()))
     wall = time.perf_counter() - t0
     in1, out1 = udp_datagrams()
     row = {"code": result.code, "wall": wall, "cpu": children_cpu() - cpu0,
@@ -100,6 +101,11 @@ def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool 
     if result.code == 0:
         row["rounds_per_s"] = rounds_per_second(result.bag, s.timing.rounds)
     return row
+
+
+def _executor_env() -> dict:
+    """NETMRAC_EXECUTOR for the nodes (--executor), or nothing: netmrac's wait-set loop."""
+    return {"NETMRAC_EXECUTOR": TRANSPORT["executor"]} if TRANSPORT["executor"] else {}
 
 
 def sync_case(label: str, m: int, group: int, rounds: tuple[int, int], out: Path,
@@ -222,13 +228,17 @@ def main() -> int:
     parser.add_argument("--transport", choices=("udp", "default"), default="udp",
                         help="Fast DDS transports of the nodes: udp (netmrac's default) or "
                              "default (shared memory + UDP)")
+    parser.add_argument("--executor", choices=("waitset", "single", "events"), default="",
+                        help="what serves the nodes (NETMRAC_EXECUTOR): netmrac's wait-set loop "
+                             "(default), rclpy's SingleThreadedExecutor or EventsExecutor")
     args = parser.parse_args()
-    TRANSPORT["name"] = args.transport
+    TRANSPORT["name"], TRANSPORT["executor"] = args.transport, args.executor
     if args.all:
         args.floors = args.long = args.realtime = True
     r1, r2 = args.rounds
     print(f"netmrac benchmark sitting {time.strftime('%Y-%m-%d %H:%M')}, load average "
-          f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}, transport {args.transport}",
+          f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}, transport {args.transport}, "
+          f"executor {args.executor or 'waitset'}",
           flush=True)
     with tempfile.TemporaryDirectory(prefix="netmrac-bench-") as tmp:
         out = Path(tmp)

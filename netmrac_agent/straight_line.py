@@ -228,8 +228,8 @@ class _Program:
         d = []
         for i in range(ns):
             lin = row(npar + count + i)
-            bs = _sum(_row(self.BS, i, te))
-            d.append(em.let(lin if bs == "0.0" else f"({lin}) + ({bs})", "d"))
+            bs = em.let(_sum(_row(self.BS, i, te)), "b")   # B and vartheta rows share it
+            d.append(em.let(lin if bs == "0.0" else f"({lin}) + {bs}", "d"))
         d_theta, d_xi = [], []
         tuner = fs.ctrl.tuner
         norm = None

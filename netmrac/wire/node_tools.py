@@ -478,6 +478,20 @@ def hang_if_requested(names, variable: str = HANG_VARIABLE) -> None:
                 time.sleep(3600)
 
 
+EXECUTOR_VARIABLE = "NETMRAC_EXECUTOR"
+EXECUTORS = ("waitset", "single", "events")
+"""What serves a process's nodes: netmrac's wait-set loop (netmrac.wire.waitloop, the
+default), rclpy's SingleThreadedExecutor or its EventsExecutor (docs/decisions.md)."""
+
+
+def executor_kind() -> str:
+    """:data:`EXECUTOR_VARIABLE` checked: one of :data:`EXECUTORS` (unset or empty: waitset)."""
+    text = os.environ.get(EXECUTOR_VARIABLE, "") or "waitset"
+    if text not in EXECUTORS:
+        raise ConfigError(EXECUTOR_VARIABLE, "", f"is {quote(text)}", " | ".join(EXECUTORS))
+    return text
+
+
 def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac",
               names=()) -> None:
     """rclpy.init, build nodes, spin them single-threaded until all are finished, shut down.
@@ -499,6 +513,7 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
     nodes: list = []
     try:
         check_ros_args(args)
+        executor_kind()
     except NetmracError as exc:
         print(f"error: {exc}", file=sys.stderr, flush=True)
         sys.exit(exc.exit_code)
@@ -511,8 +526,13 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         say(nodes[0], f"{CREATED_LINE} {', '.join(n.get_name() for n in nodes)}")
         finished = lambda: all(n.finished for n in nodes)  # noqa: E731
         _SPINNING["now"] = True       # a stop signal now ends the loop at a safe point
-        if os.environ.get("NETMRAC_EXECUTOR") == "single":
-            executor = SingleThreadedExecutor()
+        kind = executor_kind()
+        if kind != "waitset":
+            if kind == "single":
+                executor = SingleThreadedExecutor()
+            else:
+                from rclpy.experimental import EventsExecutor
+                executor = EventsExecutor()
             for node in nodes:
                 executor.add_node(node)
             spin_until(executor, finished)

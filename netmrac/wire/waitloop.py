@@ -8,7 +8,8 @@ netmrac timer is created, :func:`entities_changed`), re-adds them to one wait se
 index, takes every queued message of a ready subscription (raw or typed, as it was created)
 and calls its callback, and calls due timers. It uses rclpy's own wait-set binding (the calls
 ``rclpy.executors`` makes), so it is tied to the pinned rclpy version; set
-``NETMRAC_EXECUTOR=single`` to fall back to the SingleThreadedExecutor.
+``NETMRAC_EXECUTOR=single`` (or ``events``) to fall back to rclpy's SingleThreadedExecutor
+(or its EventsExecutor).
 """
 from __future__ import annotations
 

@@ -1,5 +1,6 @@
 """Helper of test_waitloop.py: one process, a publisher node and a listener node, spun by the
-wait-set loop (default) or the SingleThreadedExecutor (NETMRAC_EXECUTOR=single), as
+wait-set loop (default), the SingleThreadedExecutor (NETMRAC_EXECUTOR=single) or the
+EventsExecutor (NETMRAC_EXECUTOR=events), as
 netmrac.wire.node_tools.run_nodes chooses. Prints one JSON line: what each input received.
 
 ``spin_probe.py COUNT passive``: the listener's subscription is marked PASSIVE (it must not
@@ -90,10 +91,12 @@ def main() -> None:
     talker.create_timer(0.01, tick)
     done = lambda: len(got["raw"]) >= COUNT and len(got["typed"]) >= COUNT  # noqa: E731
     nodes = [talker, listener]
-    if os.environ.get("NETMRAC_EXECUTOR") == "single":
+    kind = os.environ.get("NETMRAC_EXECUTOR", "waitset")
+    if kind in ("single", "events"):
         from rclpy.executors import SingleThreadedExecutor
+        from rclpy.experimental import EventsExecutor
 
-        executor = SingleThreadedExecutor()
+        executor = SingleThreadedExecutor() if kind == "single" else EventsExecutor()
         for node in nodes:
             executor.add_node(node)
         spin_executor(executor, done)

@@ -39,15 +39,30 @@ def received(tmp_path: Path, executor: str | None, mode: str = str(BURST)) -> di
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-def test_same_messages_in_the_same_order_as_the_executor(tmp_path: Path) -> None:
-    waitset, single = received(tmp_path, None), received(tmp_path, "single")
+def test_same_messages_in_the_same_order_as_the_executors(tmp_path: Path) -> None:
+    waitset, single, events = (received(tmp_path, kind) for kind in (None, "single", "events"))
     expected_raw = [[k * 1000, float(k)] for k in range(COUNT)]
     expected_typed = [[k * 1000, float(-k)] for k in range(COUNT)]
-    for got in (waitset, single):
+    for got in (waitset, single, events):
         assert got["raw"] == expected_raw
         assert got["typed"] == expected_typed
         assert got["ticks"] >= COUNT // BURST
-    assert waitset["raw"] == single["raw"] and waitset["typed"] == single["typed"]
+
+
+def test_an_unknown_executor_is_one_line(tmp_path: Path) -> None:
+    """NETMRAC_EXECUTOR is an edge like an option: a value that names no loop is refused."""
+    import os
+
+    from netmrac.launch import child_environment, reserve_domain
+
+    with reserve_domain() as domain:
+        env = child_environment(domain.domain_id, log_dir=tmp_path / "ros-log")
+        env["NETMRAC_EXECUTOR"] = "multi"
+        done = subprocess.run([sys.executable, "-m", "netmrac.leader.node"], env=env,
+                              capture_output=True, text=True, timeout=120, cwd=os.getcwd())
+    assert done.returncode == 2, done.stdout + done.stderr
+    assert done.stderr.strip() == ("error: NETMRAC_EXECUTOR: is 'multi' (allowed: waitset | "
+                                   "single | events)"), done.stderr
 
 
 def test_a_passive_subscription_is_drained_at_wake_ups_it_does_not_cause(tmp_path: Path) -> None:
