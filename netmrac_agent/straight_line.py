@@ -6,7 +6,7 @@ node's round is that small. :func:`round_source` emits the *same* linear map as 
 instead -- every coefficient read from the FollowerSet (``K``, ``c_0``, ``K_h``, ``B_S``,
 ``C_y``, ``U``, beta and the tuner) and from the group's weights (Eq. 3, Eq. 22), inlined as
 a literal, zero entries dropped -- and compiles it once. Nothing here derives an equation:
-the arithmetic follows :class:`~netmrac.agent.dynamics.RK4Stepper`'s scaled stages term by
+the arithmetic follows :class:`~netmrac.agent.integrator.RK4Stepper`'s scaled stages term by
 term (the same products, in the same order where numpy's is known), so the two agree to
 rounding; ``tests/netmrac_agent/test_straight_line.py`` holds them to 1e-13 over long random
 runs for every tuner, error form, normalisation and bias.
@@ -22,7 +22,8 @@ from typing import Sequence
 
 import numpy as np
 
-from netmrac.agent.dynamics import RK4_WEIGHTS, FollowerSet
+from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.integrator import RK4_WEIGHTS
 from netmrac.model.defaults import DIVERGENCE_BOUND
 
 MAX_STRAIGHT_LINE_STATES = 2000

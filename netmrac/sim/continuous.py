@@ -9,7 +9,7 @@ Delta then only sets how often the state is recorded.
 
 Nothing of the follower equations is repeated: a stage's coupling is the
 :class:`~netmrac.agent.coupling.RoundConstantMap` of the set evaluated at the stage's state,
-written into the :class:`~netmrac.agent.dynamics.RK4Stepper` before each of its four
+written into the :class:`~netmrac.agent.integrator.RK4Stepper` before each of its four
 evaluations. The leader does not depend on the followers; its RK4 stage values (those of the
 joint ODE) come from :meth:`netmrac.leader.model.LeaderModel.stage_outputs`.
 """
@@ -19,7 +19,8 @@ import numpy as np
 import scipy.sparse as sp
 
 from netmrac.agent.coupling import round_constant_map
-from netmrac.agent.dynamics import FollowerSet, RK4Stepper
+from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.integrator import RK4Stepper
 from netmrac.leader.model import LeaderModel
 
 BLOCK_VALUES = 2**21      # floats of the precomputed input-only stage constants per block
