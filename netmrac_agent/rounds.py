@@ -359,7 +359,8 @@ class RoundDriver:
         """
         cfg = self.lead.cfg
         self.t0_wall = t0_wall
-        self.phase_s = (cfg.agent_id - 1) / cfg.m * self.delta + TICK_OFFSET_S
+        import os; spread = float(os.environ.get("XX_SPREAD", "1"))
+        self.phase_s = spread * (cfg.agent_id - 1) / cfg.m * self.delta + TICK_OFFSET_S
         # per member: the source of each age field (AgentNode.outputs_heard order): a remote
         # slot, the leader's block, or the group's own round
         slot = {key: n for n, key in enumerate(self.y_keys)}

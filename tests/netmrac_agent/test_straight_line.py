@@ -1,12 +1,19 @@
 """The generated straight-line round equals the numpy FollowerSet round it is generated from.
 
-Both cores take the same inputs (random r, y_l, remote y and e, as a node would hear them) for
-long runs; every row they return and the state they reach agree to 1e-13 relative to the
-value's size (at least 1; for u = theta^T eta, whose terms cancel, the size of its terms
-sum |theta_k eta_k|), for every tuner, both error forms, both filter inputs, with and without
-normalisation and bias, plants of order 1 to 3, one to three agents, one or several RK4 steps
-per round.
+Both cores take the same inputs (random r, y_l, remote y and e, as a node would hear them),
+for every tuner, both error forms, both filter inputs, with and without normalisation and
+bias, plants of order 1 to 3, one to three agents, one or several RK4 steps per round. Sizes
+are relative to the value (at least 1; for u = theta^T eta, whose terms cancel, the size of
+its terms sum |theta_k eta_k|).
+
+* One round from the same state is the same map: every row and the next state agree to
+  1e-14 (the two differ only in the order numpy's BLAS sums a dot product: a few ulp).
+* Long free runs stay together: after 3000 rounds (up to 15 000 RK4 steps) every row and the
+  state still agree to 1e-13 -- the rounding differences of each round, carried by the
+  closed loop, do not grow.
 """
+import zlib
+
 import numpy as np
 import pytest
 
@@ -71,23 +78,32 @@ def row_scale(core: GroupCore, r: float) -> np.ndarray:
     return np.abs(sig["theta"][0] * sig["eta"][0]).sum(axis=1)
 
 
-@pytest.mark.parametrize("case", CASES, ids=[
-    f"m{c[0]}-n{c[1]}-{c[2]}-{c[3]}-mu{c[4]}-{'bias' if c[5] else 'nobias'}-{c[6]}-x{c[7]}"
-    for c in CASES])
-def test_the_straight_line_round_equals_the_numpy_round(case):
+IDS = [f"m{c[0]}-n{c[1]}-{c[2]}-{c[3]}-mu{c[4]}-{'bias' if c[5] else 'nobias'}-{c[6]}-x{c[7]}"
+       for c in CASES]
+
+
+def cores(case):
+    """The two cores of a case and its random generator (seeded by the case: repeatable)."""
     m, order, tuner, error, mu, bias, filter_input, substeps = case
-    rng = np.random.default_rng(abs(hash(case)) % 2**32)
+    rng = np.random.default_rng(zlib.crc32(repr(case).encode()))
     s = scenario(rng, m=m, order=order, tuner=tuner, error=error, mu=mu, bias=bias,
                  filter_input=filter_input, substeps=substeps)
-    ids = list(range(1, m + 1)) if m > 1 else [1]
-    if m == 3:
-        ids = [1, 3]                 # a group with both a member and a remote neighbour
+    ids = [1, 3] if m == 3 else list(range(1, m + 1))   # m = 3: a member and a remote neighbour
     configs = agent_configs(s, ids)
     lean, ref = StraightLineCore(configs), GroupCore(configs)
     assert (lean.ids, lean.remote_y, lean.remote_e) == (ref.ids, ref.remote_y, ref.remote_e)
-    rounds = 3000
+    return lean, ref, rng
+
+
+def rounds_gap(lean, ref, rng, rounds: int, *, same_start: bool) -> float:
+    """The largest relative gap of outputs, errors, rows and states over ``rounds`` rounds of
+    random inputs; with ``same_start`` each round starts both cores from numpy's state."""
     worst = 0.0
+    u = ref.names.index("u")
     for k in range(rounds):
+        if same_start:
+            lean.q[:] = ref.q.tolist()
+            lean._y = lean._outputs(lean.q)
         r = 10.0 * np.sin(0.003 * k) + rng.normal(0.0, 0.1)
         y_l = 5.0 * np.cos(0.002 * k) + rng.normal(0.0, 0.1)
         y_remote = list(rng.normal(0.0, 2.0, len(ref.remote_y)))
@@ -98,10 +114,24 @@ def test_the_straight_line_round_equals_the_numpy_round(case):
         u_scale = row_scale(ref, r)
         a = np.asarray(lean.step(r, y_remote, y_l, e_remote, advance=not last))
         b = ref.step(r, y_remote, y_l, e_remote, advance=not last)
-        u = ref.names.index("u")
         worst = max(worst, rel_gap(np.delete(a, u, 1), np.delete(b, u, 1)),
                     rel_gap(a[:, u], b[:, u], u_scale), rel_gap(lean.q, ref.q))
     assert np.all(np.isfinite(ref.q)) and np.abs(ref.q).max() > 1e-3   # a live run
+    return worst
+
+
+@pytest.mark.parametrize("case", CASES, ids=IDS)
+def test_one_round_from_the_same_state_is_the_same_map(case):
+    lean, ref, rng = cores(case)
+    worst = rounds_gap(lean, ref, rng, 1000, same_start=True)
+    assert worst <= 1e-14, worst
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", CASES, ids=IDS)
+def test_long_free_runs_of_the_two_rounds_stay_together(case):
+    lean, ref, rng = cores(case)
+    worst = rounds_gap(lean, ref, rng, 3000, same_start=False)
     assert worst <= TOLERANCE, worst
 
 
