@@ -31,9 +31,11 @@ def follower_params(spec) -> FollowerParams:
 
 
 def sample_names(p: int, has_xi: bool) -> list[str]:
-    """Field names of an agent's state sample (the ``/agent_<i>/state`` layout)."""
-    names = ["y", "e", "u", "g"] + [f"theta_{k}" for k in range(p)]
-    return names + ([f"xi_{k}" for k in range(p)] if has_xi else [])
+    """Field names of an agent's state sample (the ``/agent_<i>/state`` layout):
+    ``y, e, u, g, theta_r.., (xi_r..)`` (:mod:`netmrac.model.signals`)."""
+    from netmrac.model.signals import gain_names, xi_names
+
+    return ["y", "e", "u", "g"] + gain_names(p) + (xi_names(p) if has_xi else [])
 
 
 @dataclass

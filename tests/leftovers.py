@@ -173,8 +173,8 @@ def ros_logs() -> set[str]:
 
 
 def log_pid(name: str) -> int | None:
-    parts = name.split("_")          # python_<pid>_<stamp>.log
-    return int(parts[1]) if len(parts) > 2 and parts[1].isdigit() else None
+    parts = name.rsplit("_", 2)      # <python|node name>_<pid>_<stamp>.log
+    return int(parts[1]) if len(parts) == 3 and parts[1].isdigit() else None
 
 
 def own_processes(marker: str, watched: bool) -> set[int]:

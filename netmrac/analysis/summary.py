@@ -36,10 +36,10 @@ READ_WARNINGS = (TruncatedBagWarning, BagContentWarning, IncompleteRunWarning,
 Cell = str | int | float | None
 Table = tuple[list[str], list[list[Cell]]]
 
-NORM_HEAD = [f"{signal}: {key}" for signal in ("e", "y-yl") for key in NORM_KEYS]
+NORM_HEAD = [f"{signal}: {key}" for signal in ("e", "y-y_l") for key in NORM_KEYS]
 THETA_DIST = "dist(theta(T),theta*)"     # Euclidean; no '|' (it would split Markdown cells)
 COMPARISON_KEYS = ["bag", "graph", "mode", "tuner", "T [s]", "e: l2", "e: linf", "e: l2_sampled",
-                   "y-yl: l2"]
+                   "y-y_l: l2"]
 """The columns of the default comparison table (all of them with ``wide``)."""
 TABLE_WIDTH = 120
 """Characters the default text comparison table fits in (long bag names are shortened)."""
@@ -217,10 +217,14 @@ def norms_rows(report: dict[str, Any]) -> Table:
 
 
 def theta_rows(report: dict[str, Any]) -> Table:
-    """Final gains theta_i(T) beside theta*_i (bag field names theta_0, theta_1, ...)."""
+    """Final gains theta_i(T) beside theta*_i (names of :mod:`netmrac.model.signals`:
+    ``theta_r(T)``, ..., ``theta*_r``, ...)."""
+    from netmrac.model.signals import gain_names, gain_suffixes
+
     agents = report["theta"]["agents"]
     p = len(next(iter(agents.values()))["final"])
-    head = [""] + [f"theta_{j}(T)" for j in range(p)] + [f"theta*_{j}" for j in range(p)] + [
+    head = [""] + [f"{n}(T)" for n in gain_names(p)] + [
+        f"theta*_{s}" for s in gain_suffixes(p)] + [
         THETA_DIST]
     rows = [[f"agent {i}"] + a["final"] + (a["star"] or [None] * p) + [a["error"]]
             for i, a in agents.items()]

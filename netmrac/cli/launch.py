@@ -38,8 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Launch the run, then print the summary of its bag; the run's exit code."""
-    from netmrac.launch.run import LaunchOptions, launch, parse_only
-    from netmrac.launch.summary import run_summary
+    from netmrac.launch.run import LaunchOptions, parse_only
+    from netmrac.launch.session import launch_and_keep, quiet_echo
 
     if args.group < 0:
         raise ConfigError("--group", "", f"is {args.group}", "K >= 1, or 0 for one per agent")
@@ -49,17 +49,17 @@ def run(args: argparse.Namespace) -> int:
     if only and args.domain_id is None:
         raise ConfigError("--only", "", "needs --domain-id: every host of the run must use "
                           "the same domain", "--domain-id N")
-    result = launch(scenario, LaunchOptions(mode=args.mode, out=Path(args.out), group=args.group,
-                                            domain_id=args.domain_id, window=args.window,
-                                            timeout=args.timeout, only=only,
-                                            discovery=args.discovery,
-                                            rt_priority=args.rt_priority))
+    outcome = launch_and_keep(scenario, LaunchOptions(
+        mode=args.mode, out=Path(args.out), group=args.group, domain_id=args.domain_id,
+        window=args.window, timeout=args.timeout, only=only, discovery=args.discovery,
+        rt_priority=args.rt_priority, echo=True if args.verbosity >= 0 else quiet_echo))
+    result, summary = outcome.result, outcome.summary
     LOG.debug(f"run folder {result.run_dir}, ROS_DOMAIN_ID {result.domain_id}")
-    summary = run_summary(result.bag, result.wall_s)
     if summary.problem:
         print(summary.problem, file=sys.stderr)
     for note in summary.warnings:
         LOG.warning(note)
     for line in summary.lines:
         print(line)
+    LOG.info(f"kept {result.run_dir / 'summary.md'} and summary.json")
     return result.code

@@ -54,6 +54,11 @@ def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", help=SCENARIO_HELP)
     parser.add_argument("--graph", help=GRAPH_HELP)
     parser.add_argument("--duration", type=duration_arg, help="simulated time T in s")
+    parser.add_argument("--set", dest="settings", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="change a scenario field, checked as in the file (repeatable): "
+                             "tuner.gamma=2.0, tuner.kind=ht2, timing.dt=5e-4, "
+                             "plants.agents.3.num=[1,5]")
 
 
 def add_mode_argument(parser: argparse.ArgumentParser) -> None:
@@ -75,6 +80,8 @@ def add_sync_arguments(parser: argparse.ArgumentParser) -> None:
 
 def load(args: argparse.Namespace):
     """The scenario the parsed ``args`` name, with their ``--graph`` and ``--duration``."""
+    from netmrac.model.overrides import apply_settings
     from netmrac.model.scenario import load_scenario
 
-    return load_scenario(args.scenario, graph=args.graph, duration=args.duration)
+    scenario = load_scenario(args.scenario, graph=args.graph, duration=args.duration)
+    return apply_settings(scenario, getattr(args, "settings", None) or ())

@@ -45,6 +45,7 @@ class LaunchOptions:
     extra_env: dict = field(default_factory=dict)
     ready_timeout: float = READY_TIMEOUT   # s per start attempt of a node (then one retry)
     rt_priority: int = 0    # realtime: SCHED_FIFO priority of the agents' ticks; 0 = normal
+    echo: bool = True       # copy the nodes' lines (progress included) to stdout; logs keep them
 
 
 @dataclass
@@ -103,7 +104,24 @@ def launch(scenario, opts: LaunchOptions) -> LaunchResult:
     check_options(opts, processes=len(groups) + 2)
     with reserve_domain(opts.domain_id) as domain:   # a refused --domain-id leaves nothing
         run_dir = _make_run_dir(scenario, opts)
+        point_latest(run_dir)
         return _launch(scenario, opts, groups, run_dir, domain)
+
+
+LATEST = "latest"
+"""``<out>/latest``: a symlink to the newest run folder of the output folder."""
+
+
+def point_latest(run_dir: Path) -> None:
+    """Point ``<out>/latest`` at ``run_dir`` (a relative symlink made as a temp link + rename,
+    so a link planted there is replaced, never followed; a real folder named ``latest`` is
+    left alone)."""
+    from netmrac.base.write import point_link
+
+    try:
+        point_link(run_dir.parent / LATEST, run_dir.name, "--out")
+    except ConfigError as exc:       # the run goes on without the convenience link
+        print(f"warning: {exc}", file=sys.stderr, flush=True)
 
 
 def check_options(opts: LaunchOptions, processes: int = 0) -> None:
@@ -246,7 +264,8 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
     # ready_line: the node is matched and waits for time; alive_line: Node() was created (a
     # Fast DDS start-up deadlock happens before it; a node past it is only waiting for others)
     specs = [ChildSpec("recorder", [py, "-m", "netmrac.bag.recorder", "--ros-args",
-                                    "--params-file", str(params["recorder"])], env,
+                                    "--params-file", str(params["recorder"]),
+                                    *_log_name("recorder")], env,
                        ready_line="READY recorder", ready_timeout=opts.ready_timeout,
                        alive_line=CREATED_LINE, done_line=FINISHED_LINE)]
     agent_env = env | ({RT_PRIORITY_VARIABLE: str(opts.rt_priority)} if opts.rt_priority else {})
@@ -254,14 +273,15 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
         name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{_id_text(ids)}"
         specs.append(ChildSpec(name, [py, "-m", "netmrac.agent.node", "--agents",
                                       _id_text(ids), "--ros-args", "--params-file",
-                                      str(params["agents"])], agent_env,
+                                      str(params["agents"]), *_log_name(name)], agent_env,
                                ready_line=f"READY {agent_node(ids[-1])}",
                                ready_timeout=opts.ready_timeout, alive_line=CREATED_LINE,
                                done_line=FINISHED_LINE))
     # the leader is up once its node exists: its READY waits for every other node (and, with
     # --only, for other hosts), which is not a start-up failure of the leader
     specs.append(ChildSpec("leader", [py, "-m", "netmrac.leader.node", "--ros-args",
-                                      "--params-file", str(params["leader"])], env,
+                                      "--params-file", str(params["leader"]),
+                                      *_log_name("leader")], env,
                            ready_line=CREATED_LINE, ready_timeout=opts.ready_timeout,
                            done_line=FINISHED_LINE))
     if opts.only:
@@ -271,7 +291,8 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
     def note_signal(signum: int, count: int) -> None:
         _write_stop_note(stop_note, f"the launcher got {signal.Signals(signum).name}")
 
-    with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()], spared={"recorder"}) as sup:
+    with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()], spared={"recorder"},
+                    echo=opts.echo) as sup:
         restore = install_signal_handlers(sup.request_stop, on_signal=note_signal)
         try:
             result.code, result.failures = _supervise(sup, specs)
@@ -296,6 +317,12 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
     if removed:
         print(f"removed {len(removed)} shared-memory leftovers", flush=True)
     return result
+
+
+def _log_name(node: str) -> list[str]:
+    """rcl's ``--log-file-name``: ``logs/ros/<node>_<pid>_<time>.log`` instead of
+    ``python_<pid>_<time>.log``."""
+    return ["--log-file-name", node]
 
 
 ENV_RECORDED = ("ROS_", "RMW_", "FASTRTPS_", "FASTDDS_", "NETMRAC_", "RCUTILS_",

@@ -9,6 +9,7 @@ from __future__ import annotations
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -28,6 +29,8 @@ class RunSummary:
     lines: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
     problem: str | None = None
+    run: Any = None          # the RecordedRun read back (None: no table)
+    report: dict | None = None   # norms_report of its trajectory
 
 
 def run_summary(bag: Path, wall_s: float) -> RunSummary:
@@ -60,8 +63,9 @@ def run_summary(bag: Path, wall_s: float) -> RunSummary:
         out.problem = f"the bag cannot be analysed: {exc}"
         return out
     traj = run.trajectory
+    out.run, out.report = run, norms_report(traj)
     out.lines += [f"\nbag: {bag}  ({len(traj.t)} samples, wall {wall_s:.1f} s)",
-                  describe(traj.meta), norms_table(norms_report(traj))]
+                  describe(traj.meta), norms_table(out.report)]
     if "missed" in traj.extra:
         out.lines.append(_realtime_line(traj.extra))
     if "drops" in traj.extra:

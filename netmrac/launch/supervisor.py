@@ -154,8 +154,9 @@ class Supervisor:
     log_dir : path, optional
         Directory for one ``<name>.log`` per child (created if missing); no log files if
         omitted.
-    echo : bool
-        Copy every child line, prefixed ``[name] ``, to ``out``.
+    echo : bool or callable
+        Copy every child line, prefixed ``[name] ``, to ``out``; a callable ``echo(line)``
+        chooses the lines (e.g. all but progress lines).
     out : text stream, optional
         Where to echo; the current ``sys.stdout`` (looked up at each line) if omitted.
     pass_fds : sequence of int
@@ -172,7 +173,8 @@ class Supervisor:
     ``finally``. Not meant to be shared between threads, except :meth:`request_stop`.
     """
 
-    def __init__(self, log_dir: str | os.PathLike[str] | None = None, *, echo: bool = True,
+    def __init__(self, log_dir: str | os.PathLike[str] | None = None, *,
+                 echo: bool | Callable[[str], bool] = True,
                  out: TextIO | None = None, pass_fds: Sequence[int] = (),
                  spared: Collection[str] = ()):
         self.log_dir = Path(log_dir) if log_dir is not None else None
@@ -376,7 +378,7 @@ class Supervisor:
                 child.log.write(line + "\n")
             except (OSError, ValueError):
                 child.log = None
-        if self.echo:
+        if self.echo and (self.echo is True or self.echo(line)):
             with self._out_lock:
                 out = self._out if self._out is not None else sys.stdout
                 try:

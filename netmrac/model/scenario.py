@@ -98,9 +98,11 @@ class Scenario:
     name : str
         The scenario's ``name:``.
     source : str
-        Where it came from (file name or ``"<bag>:scenario.yaml"``); used in messages.
+        Where it came from (file name, ``"<bag>:scenario.yaml"``, or ``"<file> (changed in
+        Python)"`` after :meth:`with_`); used in messages.
     text, graph_text : str
-        The scenario and graph files as YAML text (what a bag and a run folder store).
+        The scenario and graph files as YAML text (what a bag and a run folder store);
+        :meth:`save` writes them.
     graph : Graph
         The communication graph; ``graph.m`` followers.
     leader : TransferFunction
@@ -128,6 +130,10 @@ class Scenario:
     data : dict
         The parsed scenario file the fields were built from (what :meth:`with_` edits).
 
+    ``==`` compares what runs: the name and every validated field (graph, leader, reference,
+    plants, tuner, timing, impairments, ...), not where the scenario came from, its comments
+    or the layout of its texts; ``load_scenario(s.save(path)) == s``.
+
     Examples
     --------
     >>> import netmrac as nm
@@ -139,10 +145,10 @@ class Scenario:
     """
 
     name: str
-    source: str
-    text: str
+    source: str = field(compare=False)
+    text: str = field(compare=False)
     graph: Graph
-    graph_text: str
+    graph_text: str = field(compare=False)
     leader: TransferFunction
     reference: Reference
     agents: tuple[AgentSpec, ...]
@@ -160,24 +166,75 @@ class Scenario:
     def m(self) -> int:
         return len(self.agents)
 
-    def text_beside(self, graph_file: str = "graph.yaml") -> str:
-        """The scenario's text with ``graph:`` naming ``graph_file``, for a folder that keeps
-        scenario.yaml and graph.yaml side by side (a run folder, compose's params/): either
-        loads from there, e.g. ``analyze --scenario runs/<run>/scenario.yaml``. The line is
-        replaced in place (comments stay); if that does not give the same mapping, the file
-        is dumped from its data."""
+    def to_yaml(self, graph_file: str = "graph.yaml") -> str:
+        """The scenario file, with ``graph:`` naming ``graph_file`` (relative to it).
+
+        What :meth:`save`, a run folder and compose's params/ write beside the graph's text
+        (:attr:`graph_text`), so that either loads from there (``analyze --scenario
+        runs/<run>/scenario.yaml``). The ``graph:`` line of :attr:`text` is replaced in place
+        (comments stay); if that does not give the same mapping, the file is dumped from its
+        data. ``load_scenario`` of the result (with the graph beside it) equals ``self``.
+        """
         wanted = {**self.data, "graph": graph_file}
         lines = self.text.splitlines(keepends=True)
         at = [k for k, line in enumerate(lines) if re.match(r"graph\s*:", line)]
         if len(at) == 1:
-            lines[at[0]] = f"graph: {graph_file}\n"
+            lines[at[0]] = f"graph: {_yaml_scalar(graph_file)}\n"
             text = "".join(lines)
             try:
                 if parse_yaml(text, self.source) == wanted:
                     return text
             except ConfigError:
                 pass
-        return yaml.safe_dump(wanted, sort_keys=False)
+        return yaml.safe_dump(wanted, sort_keys=False, default_flow_style=None, width=100)
+
+    def text_beside(self, graph_file: str = "graph.yaml") -> str:
+        """:meth:`to_yaml` (its older name)."""
+        return self.to_yaml(graph_file)
+
+    def save(self, path: str | Path, *, graph_file: str | None = None) -> Path:
+        """Write the scenario file to ``path`` and its graph file beside it.
+
+        Parameters
+        ----------
+        path : str or Path
+            The scenario file to write (e.g. ``"study/gamma2.yaml"``); its folder is created
+            if missing. An existing file is replaced (never written through a link).
+        graph_file : str, optional
+            Name of the graph file in the same folder; default ``<stem>.graph.yaml``
+            (``gamma2.graph.yaml``), so that several scenarios can share a folder.
+
+        Returns
+        -------
+        Path
+            ``path``: ``load_scenario(s.save(p)) == s``, and ``netmrac launch p`` runs it.
+
+        Raises
+        ------
+        ConfigError
+            ``path`` or the graph file cannot be written (one line naming it).
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> s = nm.load_scenario("paper_m1").with_(tuner={"gamma": 2.0})
+        >>> p = s.save("study/gamma2.yaml")                      # doctest: +SKIP
+        >>> nm.load_scenario(p) == s                             # doctest: +SKIP
+        True
+        """
+        from netmrac.base.write import write_text_replacing
+
+        path = Path(path)
+        name = graph_file if graph_file is not None else f"{path.stem}.graph.yaml"
+        if not name or Path(name).name != name or name in (".", ".."):
+            raise ConfigError("Scenario.save", "graph_file", f"is {name!r}",
+                              "a file name without folders, e.g. graph.yaml")
+        if name == path.name:
+            raise ConfigError("Scenario.save", "graph_file", f"is {name!r}, the scenario "
+                              "file itself", "another file name")
+        write_text_replacing(path.parent / name, self.graph_text, "Scenario.save")
+        write_text_replacing(path, self.to_yaml(name), "Scenario.save")
+        return path
 
     def agent(self, agent_id: int) -> AgentSpec:
         return self.agents[agent_id - 1]
@@ -227,7 +284,7 @@ class Scenario:
         data = copy.deepcopy(self.data)
         for key, value in sections.items():
             if key not in TOP_KEYS or key == "graph":
-                raise ConfigError(self.source, key, "is not a scenario section",
+                raise ConfigError(changed_source(self.source), key, "is not a scenario section",
                                   ", ".join(k for k in TOP_KEYS if k != "graph"))
             value = _plain(value)
             if value is None:
@@ -248,8 +305,16 @@ class Scenario:
             path = shipped.graph_path(graph)
             g, graph_text = read_graph_file(path)
             data["graph"] = str(Path(path).resolve())
+        return self._rebuilt(data, g, graph_text)
+
+    def _rebuilt(self, data: dict, g: Graph | None = None, graph_text: str | None = None,
+                 how: str = CHANGED_IN_PYTHON) -> "Scenario":
+        """The scenario of the file mapping ``data`` (on this graph unless given), validated,
+        named as changed (:func:`changed_source`)."""
         text = yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
-        return build_scenario(data, text, self.source, g, graph_text)
+        return build_scenario(data, text, changed_source(self.source, how),
+                              self.graph if g is None else g,
+                              self.graph_text if graph_text is None else graph_text)
 
     def replace(self, **changes: Any) -> "Scenario":
         """A copy with changed fields (``timing=Timing(...)``, ``tuner=...``), validated.
@@ -301,6 +366,24 @@ class Scenario:
         if whole:      # these replace their section instead of merging into it
             base = base.with_(**{k: None for k in whole}).with_(**whole)
         return base.with_(**sections)
+
+
+CHANGED_IN_PYTHON = " (changed in Python)"
+
+
+CHANGED_WITH_SET = " (changed with --set)"
+
+
+def changed_source(source: str, how: str = CHANGED_IN_PYTHON) -> str:
+    """The ``source`` of a scenario changed in code: the file it started from is named, but not
+    as if it said what now runs (``paper_m1.yaml (changed in Python)``)."""
+    return source if source.endswith(how) else source + how
+
+
+def _yaml_scalar(text: str) -> str:
+    """``text`` as a YAML scalar on one line (quoted when YAML would read it otherwise)."""
+    return yaml.safe_dump(text, default_style=None).splitlines()[0] \
+        if yaml.safe_load(text) != text or ":" in text or "#" in text else text
 
 
 def _plain(value: Any) -> Any:

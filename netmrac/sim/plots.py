@@ -79,12 +79,11 @@ def agent_styles(layers: np.ndarray) -> list[dict]:
 
 
 def gain_names(p: int) -> list[str]:
-    """Mathtext names of theta = [theta_r, theta_z (n-1), theta_w (n-1), theta_y (, bias)]."""
-    nf = (p - 2) // 2
-    idx = (lambda k: f"{k + 1}") if nf > 1 else (lambda k: "")   # noqa: E731
-    names = ["r"] + [f"z{idx(k)}" for k in range(nf)] + [f"w{idx(k)}" for k in range(nf)] + ["y"]
-    names += ["b"] * (p - len(names))
-    return [rf"$\theta_{{{n},i}}$" for n in names]
+    """Mathtext names of theta = [theta_r, theta_z (n-1), theta_w (n-1), theta_y (, bias)]
+    (:func:`netmrac.model.signals.gain_symbols`: the names of the tables and the bag)."""
+    from netmrac.model.signals import gain_symbols
+
+    return gain_symbols(p)
 
 
 def selected_kinds(which: str | Iterable[str] | None) -> list[str]:

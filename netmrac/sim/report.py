@@ -27,8 +27,8 @@ def norms_report(traj) -> dict:
 
 def norms_table(report: dict, *, markdown: bool = False) -> str:
     """Per-agent and network rows of the consensus and tracking norms."""
-    head = ["", "e: l2", "e: linf", "e: l2_sampled", "y-yl: l2", "y-yl: linf",
-            "y-yl: l2_sampled"]
+    head = ["", "e: l2", "e: linf", "e: l2_sampled", "y-y_l: l2", "y-y_l: linf",
+            "y-y_l: l2_sampled"]
     rows = []
     track = report["tracking"]
     for key in list(report["agents"]) + ["network"]:

@@ -77,6 +77,12 @@ class Trajectory:
         return self.y - self.y_leader[:, None]
 
     @property
+    def run_dir(self) -> Path | None:
+        """The run folder of a run from :func:`netmrac.launch` (``meta["run_dir"]``), else None."""
+        where = self.meta.get("run_dir")
+        return Path(where) if where else None
+
+    @property
     def m(self) -> int:
         """Number of agents (columns)."""
         return len(self.agent_ids)
@@ -135,6 +141,100 @@ class Trajectory:
         (77.19, 27.08)
         """
         return norms_report(self)
+
+    def step_info(self, *, settling_threshold: float = 0.02,
+                  rise_limits: tuple[float, float] = (0.1, 0.9)) -> dict[str, Any]:
+        """Step-response characteristics of each y_i against the leader, python-control style.
+
+        The definitions of ``control.step_info`` applied to the samples of y_i, with the
+        steady-state value the leader's final output y_l(T) (what y_i is to reach), and of
+        y_l itself against its own final value. Meaningful for a step reference; time counts
+        from the step (``reference.start``).
+
+        Parameters
+        ----------
+        settling_threshold : float
+            Relative error band of the settling time (python-control's
+            ``SettlingTimeThreshold``, default 2 %).
+        rise_limits : (float, float)
+            Fractions of the final value between which the rise time is measured
+            (``RiseTimeLimits``, default 10 % to 90 %).
+
+        Returns
+        -------
+        dict
+            ``{"<agent id>": {...}, ..., "leader": {...}}``, each with python-control's keys
+            ``RiseTime``, ``SettlingTime``, ``SettlingMin``, ``SettlingMax``, ``Overshoot``
+            and ``Undershoot`` (in %), ``Peak``, ``PeakTime``, ``SteadyStateValue``; NaN where
+            a level is never reached (``SettlingTime`` NaN: not settled by T).
+
+        See Also
+        --------
+        netmrac.sim.metrics.step_metrics : the definitions, for any (t, y).
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> info = nm.simulate(nm.load_scenario("paper_m1")).step_info()
+        >>> round(info["leader"]["Overshoot"], 1), round(info["leader"]["PeakTime"], 3)
+        (25.0, 0.693)
+        """
+        from netmrac.sim.metrics import trajectory_step_info
+
+        return trajectory_step_info(self, settling_threshold=settling_threshold,
+                                    rise_limits=rise_limits)
+
+    def to_pandas(self):
+        """The samples as a pandas DataFrame: one row per t_k, one column per signal.
+
+        Columns ``t``, ``r``, ``y_l``, then per agent i ``y[i]``, ``e[i]``, ``u[i]``,
+        ``theta_r[i]``, ``theta_z[i]``, ... (``xi_r[i]``, ... for a high-order tuner): the
+        signal names of the tables, plots and bags (:mod:`netmrac.model.signals`).
+        ``DataFrame.attrs`` holds the run description (``meta``).
+
+        Returns
+        -------
+        pandas.DataFrame
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (it is optional: ``pip install pandas``).
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> df = nm.simulate(nm.load_scenario("paper_m1", duration=1.0)).to_pandas()  # doctest: +SKIP
+        >>> list(df.columns[:6])                                                     # doctest: +SKIP
+        ['t', 'r', 'y_l', 'y[1]', 'e[1]', 'u[1]']
+        """
+        from netmrac.sim.frames import to_pandas
+
+        return to_pandas(self)
+
+    def to_csv(self, path: str | Path | None = None) -> str | Path:
+        """The columns of :meth:`to_pandas` as CSV (needs no pandas).
+
+        Parameters
+        ----------
+        path : str or Path, optional
+            File to write (replaced whole, never through a link); None returns the text.
+
+        Returns
+        -------
+        str or Path
+            The CSV text, or ``path``.
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> text = nm.simulate(nm.load_scenario("paper_m1", duration=0.01)).to_csv()
+        >>> text.splitlines()[0]
+        't,r,y_l,y[1],e[1],u[1],theta_r[1],theta_z[1],theta_w[1],theta_y[1]'
+        """
+        from netmrac.sim.frames import to_csv
+
+        return to_csv(self, path)
 
     def plot(self, which: str | Iterable[str] | None = None, *,
              theta_star: np.ndarray | None = None) -> dict[str, Figure]:

@@ -89,7 +89,7 @@ def test_markdown_and_csv(bags) -> None:
     res = run(bag, "--csv")
     rows = list(csv.DictReader(io.StringIO(res.stdout)))
     assert [r["row"] for r in rows][-1] == "network"
-    assert float(rows[-1]["y-yl: linf"]) == expected["tracking"]["network"]["linf"]
+    assert float(rows[-1]["y-y_l: linf"]) == expected["tracking"]["network"]["linf"]
 
 
 @pytest.mark.system
