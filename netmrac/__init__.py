@@ -14,6 +14,8 @@ first call that needs them. See ``docs/python-api.md``.
 """
 __version__ = "0.2.0"
 
+import sys as _sys
+import types as _types
 from pathlib import Path as _Path
 from typing import Any as _Any, Callable as _Callable, Sequence as _Sequence
 
@@ -296,3 +298,17 @@ def load_run(bag: str | _Path) -> Trajectory:
     from netmrac.analysis.bag_trajectory import load_run as _load_run
 
     return _load_run(bag).trajectory
+
+
+class _Package(_types.ModuleType):
+    """The package module: ``nm.launch`` stays the function when the subpackage
+    ``netmrac.launch`` is imported (the import system would bind the subpackage there).
+    Import the subpackage's modules by name (``from netmrac.launch import run``)."""
+
+    def __setattr__(self, name: str, value: _Any) -> None:
+        if name == "launch" and isinstance(value, _types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+_sys.modules[__name__].__class__ = _Package

@@ -55,6 +55,10 @@ TOP_KEYS = ("name", "description", "graph", "leader", "reference", "plants", "di
 IMPAIRMENT_KEYS = ("seed", "drop", "delay", "random_delay", "links", "silent")
 LINK_KEYS = ("drop", "delay", "random_delay")
 LINK_NAME = re.compile(r"^\s*(\d+)\s*<-\s*(\d+|leader)\s*$")
+CHANGED_IN_PYTHON = " (changed in Python)"
+"""Appended to the source of a scenario changed with :meth:`Scenario.with_` (messages say so)."""
+CHANGED_WITH_SET = " (changed with --set)"
+"""Appended to the source of a scenario changed by ``--set`` on the command line."""
 
 
 def paper_plant(m: int, i: int) -> TransferFunction:
@@ -366,12 +370,6 @@ class Scenario:
         if whole:      # these replace their section instead of merging into it
             base = base.with_(**{k: None for k in whole}).with_(**whole)
         return base.with_(**sections)
-
-
-CHANGED_IN_PYTHON = " (changed in Python)"
-
-
-CHANGED_WITH_SET = " (changed with --set)"
 
 
 def changed_source(source: str, how: str = CHANGED_IN_PYTHON) -> str:

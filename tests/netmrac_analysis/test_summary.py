@@ -97,7 +97,7 @@ def test_tables_render_as_text_markdown_and_csv(case) -> None:
         "agent 1", "agent 2", "agent 3", "agent 4", "agent 5", "network"]
     e_l2 = head.index("e: l2")
     assert float(parsed[3][e_l2]) == a.report["agents"]["3"]["l2"]     # full precision
-    assert parsed[-1][head.index("theta_0(T)")] == ""                 # network has no gains
+    assert parsed[-1][head.index("theta_r(T)")] == ""                 # network has no gains
 
 
 def test_comparison_has_a_row_per_bag(case, tmp_path: Path) -> None:

@@ -33,7 +33,7 @@ def test_copies_and_unsafe_names():
 
 
 def test_runs_in_the_same_second_get_a_suffix(tmp_path, monkeypatch):
-    import netmrac.launch.run as run
+    from netmrac.launch import run
 
     monkeypatch.setattr(run.time, "strftime", lambda fmt: STAMP)
     scenario = load_scenario("default", graph="path_5", duration=0.1)
