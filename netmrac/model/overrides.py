@@ -40,28 +40,42 @@ def parse_setting(text: str) -> tuple[list[Any], Any]:
 
 
 def apply_settings(scenario, settings: Iterable[str]):
-    """``scenario`` with every ``--set`` of ``settings`` applied in order, validated."""
-    for text in settings:
-        scenario = _apply(scenario, text)
-    return scenario
-
-
-def _apply(scenario, text: str):
-    path, value = parse_setting(text)
-    option = f"--set {quote(text)}"
-    top = path[0]
-    if top == "graph":
-        raise ConfigError(option, "graph", "cannot be set here",
-                          "--graph FILE (a graph file or a shipped graph name)")
-    if top not in TOP_KEYS:
-        raise ConfigError(option, str(top), "is not a scenario section",
-                          ", ".join(k for k in TOP_KEYS if k != "graph"))
+    """``scenario`` with every ``--set`` of ``settings`` applied in order, then validated once
+    (so ``plants.agents.2.num=...`` and ``plants.agents.2.den=...`` may come together); an
+    error names the ``--set`` whose key it is about."""
+    settings = list(settings)
+    if not settings:
+        return scenario
     data = copy.deepcopy(scenario.data)
-    data[top] = _plain(_with_value(data.get(top), path, 1, value, option))
+    keys = []
+    for text in settings:
+        path, value = parse_setting(text)
+        option = f"--set {quote(text)}"
+        top = path[0]
+        if top == "graph":
+            raise ConfigError(option, "graph", "cannot be set here",
+                              "--graph FILE (a graph file or a shipped graph name)")
+        if top not in TOP_KEYS:
+            raise ConfigError(option, str(top), "is not a scenario section",
+                              ", ".join(k for k in TOP_KEYS if k != "graph"))
+        data[top] = _plain(_with_value(data.get(top), path, 1, value, option))
+        keys.append((".".join(map(str, path)), option))
     try:
         return scenario._rebuilt(data, how=CHANGED_WITH_SET)
     except ConfigError as exc:
-        raise ConfigError(option, exc.field, exc.problem, exc.allowed) from None
+        raise ConfigError(_culprit(keys, exc.field), exc.field, exc.problem, exc.allowed) \
+            from None
+
+
+def _culprit(keys: list[tuple[str, str]], field: str) -> str:
+    """The ``--set`` an error about ``field`` is about: the last whose key is ``field`` or
+    lies above or below it; else every ``--set`` given."""
+    def related(key: str) -> bool:
+        return field == key or field.startswith(key + ".") or field.startswith(key + "[") \
+            or key.startswith(field + ".")
+
+    hits = [option for key, option in keys if related(key)]
+    return hits[-1] if hits else " ".join(option for _, option in keys)
 
 
 def _with_value(current: Any, path: list, depth: int, value: Any, option: str) -> Any:

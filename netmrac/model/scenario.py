@@ -368,14 +368,16 @@ class Scenario:
                 sections.setdefault("adaptation", {})[name] = value
         whole = {k: sections.pop(k) for k in ("reference", "impairments") if k in sections}
         if whole:      # these replace their section instead of merging into it
-            base = base.with_(**{k: None for k in whole}).with_(**whole)
+            data = copy.deepcopy(base.data)
+            data.update(_plain(whole))
+            base = base._rebuilt(data)
         return base.with_(**sections)
 
 
 def changed_source(source: str, how: str = CHANGED_IN_PYTHON) -> str:
     """The ``source`` of a scenario changed in code: the file it started from is named, but not
     as if it said what now runs (``paper_m1.yaml (changed in Python)``)."""
-    return source if source.endswith(how) else source + how
+    return source if source.endswith((CHANGED_IN_PYTHON, CHANGED_WITH_SET)) else source + how
 
 
 def _yaml_scalar(text: str) -> str:
