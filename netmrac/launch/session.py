@@ -69,6 +69,10 @@ def _ending(summary: RunSummary, result: LaunchResult) -> dict[str, Any]:
     if record is not None:
         ended = {"reason": record.reason, "round": record.round,
                  "planned_rounds": record.planned_rounds, "complete": record.complete}
+    elif summary.run is not None and summary.run.rounds:
+        rounds = summary.run.rounds
+        ended = {"round": rounds.get("recorded"), "planned_rounds": rounds.get("planned"),
+                 "complete": bool(rounds.get("complete"))}
     if result.failures:
         ended["failures"] = [str(name) for name, _code in result.failures]
         ended.setdefault("reason", f"failed: {result.failures[0][0]}")
