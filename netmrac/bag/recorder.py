@@ -27,14 +27,14 @@ from pathlib import Path
 import numpy as np
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Int64, String
+from std_msgs.msg import Float64, Int64, String
 
 from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import read_input_text
 from netmrac.base.yamlfile import parse_json
 from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (CLOCK, JOINT_STATE, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY,
-                          agent_batch, agent_e, agent_state, agent_y,
+                          START, agent_batch, agent_e, agent_state, agent_y,
                           is_coupling_topic)
 from netmrac.wire.batch import ClockCodec, read_batch
 from netmrac.wire.codec import SampleCodec
@@ -110,6 +110,12 @@ class RecorderNode(Node):
                 raw=True))
         self.codecs: dict[tuple, SampleCodec] = {}
         self.clock_codec = ClockCodec()
+        # log times (docs/bag-format.md): sync = the round's simulated time (its stamp),
+        # realtime = its wall-clock time, from the leader's start on /netmrac/start
+        self.start_wall_ns: int | None = None
+        if not self.sync:
+            self.sub_start = self.create_subscription(Float64, START, self._on_start,
+                                                      latched_qos(1))
         self.pub_progress = self.create_publisher(Int64, PROGRESS, latched_qos(10))
         self.pub_ready = self.create_publisher(String, READY, latched_qos())
         self.complete = -1
@@ -168,6 +174,23 @@ class RecorderNode(Node):
             self.codecs[key] = SampleCodec(frame_id, list(names))
         return self.codecs[key]
 
+    def _on_start(self, msg) -> None:
+        """Realtime: the leader's wall-clock start; round k is due at start + t_k."""
+        if self.start_wall_ns is None and np.isfinite(msg.data) and msg.data > 0:
+            self.start_wall_ns = int(round(msg.data * 1e9))
+
+    def _log_times(self, stamps: np.ndarray, per_round: int, now: int):
+        """One log time per message of a batch (``per_round`` topics per round): the stamp
+        t_k in sync mode, the round's wall time (start + t_k) in realtime mode (the receive
+        time until the start is known)."""
+        if self.sync:
+            base = stamps
+        elif self.start_wall_ns is not None:
+            base = stamps + self.start_wall_ns
+        else:
+            return now
+        return np.repeat(base.astype(np.int64), per_round).tolist()
+
     def _on_batch(self, source: str, data: bytes):
         """Write every round of a batch as the per-round samples of its topics."""
         try:
@@ -200,7 +223,8 @@ class RecorderNode(Node):
         channel_ids = [self.channels[topic] for topic, _ in columns] * len(rows)
         payloads = [p for per_round in zip(*(col for _, col in columns)) for p in per_round]
         try:
-            self.writer.write_many(channel_ids, payloads, now)
+            self.writer.write_many(channel_ids, payloads,
+                                   self._log_times(stamps, len(columns), now))
         except OSError as exc:       # e.g. a full disk: one line; the chunks written stay readable
             raise NodeFailure(f"recorder: cannot write the bag {self.writer.bag_dir}: "
                               f"{exc.strerror or exc}") from None

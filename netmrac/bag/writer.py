@@ -13,6 +13,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import Literal
 
+import numpy as np
 import yaml
 from mcap.writer import LIBRARY_IDENTIFIER as MCAP_LIBRARY
 from mcap.writer import CompressionType
@@ -260,17 +261,23 @@ class BagWriter:
         if log_time_ns > self._end_ns:
             self._end_ns = log_time_ns
 
-    def write_many(self, channel_ids: list[int], payloads: list[bytes], log_time_ns: int) -> None:
-        """Append the messages ``payloads`` on ``channel_ids``, all logged at ``log_time_ns``.
+    def write_many(self, channel_ids: list[int], payloads: list[bytes],
+                   log_time_ns: int | Sequence[int]) -> None:
+        """Append the messages ``payloads`` on ``channel_ids``, logged at ``log_time_ns`` (one
+        time for all, or one per message).
 
         The same records and indices as one :meth:`write` each; a recorder writes a batch of
         rounds at once, so the per-message work of the mcap writer (a record object, six
         stream writes) is done here with one pack per message.
         """
+        times = [int(log_time_ns)] * len(payloads) if isinstance(log_time_ns, (int, np.integer)) \
+            else [int(t) for t in log_time_ns]
+        if len(times) != len(payloads):
+            raise ValueError(f"{len(times)} log times for {len(payloads)} messages")
         fast = _fast_chunk(self._mcap)
         if fast is None or len(set(channel_ids) - self._by_channel.keys()) or self._closed:
-            for channel_id, data in zip(channel_ids, payloads):
-                self.write(channel_id, data, log_time_ns, log_time_ns)
+            for channel_id, data, at in zip(channel_ids, payloads, times):
+                self.write(channel_id, data, at, at)
             return
         builder, stats, finish, limit = fast
         pack, counts, by_channel = _MESSAGE_HEADER.pack, stats.channel_message_counts, \
@@ -280,33 +287,35 @@ class BagWriter:
             buffer, indices = builder.record_writer._buffer, builder.message_indices
             tell, put, first = buffer.tell, buffer.write, i
             while i < n:
-                channel_id, data = channel_ids[i], payloads[i]
+                channel_id, data, at = channel_ids[i], payloads[i], times[i]
                 index = indices.get(channel_id)
                 if index is None:
                     index = indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
-                index.records.append((log_time_ns, tell()))
-                put(pack(0x05, len(data) + 22, channel_id, 0, log_time_ns, log_time_ns))
+                index.records.append((at, tell()))
+                put(pack(0x05, len(data) + 22, channel_id, 0, at, at))
                 put(data)
                 counts[channel_id] += 1
                 by_channel[channel_id].count += 1
                 i += 1
                 if tell() > limit:
                     break
+            low, high = min(times[first:i]), max(times[first:i])
             if builder.num_messages == 0:
-                builder.message_start_time = log_time_ns
+                builder.message_start_time = low
             else:
-                builder.message_start_time = min(builder.message_start_time, log_time_ns)
-            builder.message_end_time = max(builder.message_end_time, log_time_ns)
+                builder.message_start_time = min(builder.message_start_time, low)
+            builder.message_end_time = max(builder.message_end_time, high)
             builder.num_messages += i - first
             finish()
         if n:
-            stats.message_start_time = log_time_ns if stats.message_count == 0 else \
-                min(stats.message_start_time, log_time_ns)
-            stats.message_end_time = max(stats.message_end_time, log_time_ns)
+            low, high = min(times), max(times)
+            stats.message_start_time = low if stats.message_count == 0 else \
+                min(stats.message_start_time, low)
+            stats.message_end_time = max(stats.message_end_time, high)
             stats.message_count += n
-            if self._start_ns is None or log_time_ns < self._start_ns:
-                self._start_ns = log_time_ns
-            self._end_ns = max(self._end_ns, log_time_ns)
+            if self._start_ns is None or low < self._start_ns:
+                self._start_ns = low
+            self._end_ns = max(self._end_ns, high)
 
     # -- metadata and attachments --------------------------------------------------------------
 

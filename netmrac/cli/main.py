@@ -24,6 +24,7 @@ COMMANDS = {
     "launch": "launch.py",
     "analyze": "analyze.py",
     "replay": "replay.py",
+    "info": "info.py",
     "paper": "paper.py",
     "graph": "make_graph.py",
     "compose": "make_compose.py",

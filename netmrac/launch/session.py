@@ -41,8 +41,10 @@ class LaunchOutcome:
 
 
 def quiet_echo(line: str) -> bool:
-    """The node lines ``-q`` (or ``progress=None``) still shows: all but progress lines."""
-    return "progress: " not in line
+    """The node lines ``-q`` (or ``progress=None``) still shows: errors, warnings and
+    tracebacks (every line stays in ``logs/<node>.log``)."""
+    low = line.lower()
+    return "error" in low or "warning" in low or "traceback" in low
 
 
 def launch_and_keep(scenario, opts: LaunchOptions) -> LaunchOutcome:
