@@ -3,13 +3,13 @@
 Every data topic carries ``sensor_msgs/msg/JointState``: ``header.stamp`` = simulation time
 t_k = k * Delta, ``header.frame_id`` = the publishing node, ``name`` = field names,
 ``position`` = values (``velocity``/``effort`` empty). A bag is therefore self-describing in
-Foxglove or PlotJuggler (``/agent_3/state/theta_0`` ...).
+Foxglove or PlotJuggler (``/agent_3/state/theta_r`` ...).
 
     /leader/r        [r]                   reference r(t_k)
     /leader/y        [y]                   leader output y_l(t_k)
     /agent_<i>/y     [y]                   follower output y_i(t_k) (what neighbours hear)
     /agent_<i>/e     [e]                   e_i(t_k), only with the Laplacian error form
-    /agent_<i>/state [y, e, u, g, theta_0.., (xi_0..), (age_<j>.., missed)]
+    /agent_<i>/state [y, e, u, g, theta_r.., (xi_r..), (age_<j>.., missed)]
     /clock           rosgraph_msgs/Clock   simulation time (sync mode)
     /netmrac/ready   std_msgs/String       node name, once matched (transient local)
     /netmrac/progress std_msgs/Int64       last round the recorder holds completely
