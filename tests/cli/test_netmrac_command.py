@@ -39,12 +39,12 @@ def test_version(module: bool) -> None:
 
 
 @pytest.mark.parametrize("module", [False, True], ids=["console-script", "python-m"])
-def test_help_lists_the_seven_subcommands(module: bool) -> None:
+def test_help_lists_the_eight_subcommands(module: bool) -> None:
     res = netmrac_command("--help", module=module)
     assert res.returncode == 0, res.stderr
     listed = {line.split()[0] for line in res.stdout.splitlines()
               if line.startswith("    ") and line.split()}
-    assert set(COMMANDS) == {"simulate", "launch", "analyze", "replay", "paper", "graph",
+    assert set(COMMANDS) == {"simulate", "launch", "analyze", "replay", "info", "paper", "graph",
                              "compose"}
     assert set(COMMANDS) <= listed, res.stdout
     for flag in ("--version", "--quiet", "--verbose"):
