@@ -65,7 +65,9 @@ def launch(scenario, *, mode: str = "sync", group: int = 0, out="runs", domain_i
         raise KeyboardInterrupt(f"the run was interrupted; its run folder is {result.run_dir}")
     traj = outcome.trajectory
     if result.code != 0 or traj is None:
-        why = outcome.record["ended"].get("reason") or outcome.summary.problem or "unknown"
+        why = (f"{result.failures[0][0]} failed: {result.failure}" if result.failure and
+               result.failures else outcome.record["ended"].get("reason")
+               or outcome.summary.problem or "unknown")
         error = RunError(f"the run failed (exit code {result.code}): {why}; the run folder "
                          f"{result.run_dir} keeps the logs, the bag up to there and summary.md")
         error.run_dir = result.run_dir

@@ -56,6 +56,7 @@ class LaunchResult:
     domain_id: int
     failures: list = field(default_factory=list)
     wall_s: float = 0.0
+    failure: str = ""       # the first failed node's last error line ("" if none)
 
 
 def check_distributable(scenario) -> None:
@@ -298,8 +299,11 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
             result.code, result.failures = _supervise(sup, specs)
             if result.failures:
                 first = result.failures[0][0]
-                _write_stop_note(stop_note, f"stopped by the launcher: {first} failed"
-                                 if isinstance(first, str) and len(first) < 40 else
+                named = isinstance(first, str) and len(first) < 40
+                result.failure = _last_error(sup, first) if named and first in sup.names() \
+                    else str(first)
+                _write_stop_note(stop_note, (f"stopped by the launcher: {first} failed: "
+                                             f"{result.failure}") if named else
                                  "stopped by the launcher: the start failed")
         finally:
             others = [s.name for s in specs if s.name != "recorder" and s.name in sup.names()]
@@ -464,6 +468,14 @@ def _stop_hung_in_teardown(sup: Supervisor) -> None:
                   flush=True)
 
 
+def _last_error(sup: Supervisor, name: str) -> str:
+    """The last ``error:`` line of child ``name`` (without the prefix), else its last line."""
+    lines = [ln for ln in sup.output(name) if ln.strip()]
+    last = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")][-1:] \
+        or lines[-1:] or ["(no output)"]
+    return last[0]
+
+
 def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
     """Start everything, wait for the end; 0, 130 (interrupted) or 1 (a node failed).
 
@@ -485,11 +497,8 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
         failed = sup.failed()
         if failed:
             name, code = failed[0]
-            lines = [ln for ln in sup.output(name) if ln.strip()]
-            last = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")][-1:] \
-                or lines[-1:] or ["(no output)"]
-            print(f"error: {name} failed (exit code {code}): {last[0]}", file=sys.stderr,
-                  flush=True)
+            print(f"error: {name} failed (exit code {code}): {_last_error(sup, name)}",
+                  file=sys.stderr, flush=True)
             return 1, failed
         running = sup.running()
         if not running:

@@ -77,6 +77,7 @@ def _ending(summary: RunSummary, result: LaunchResult) -> dict[str, Any]:
                  "complete": bool(rounds.get("complete"))}
     if result.failures:
         ended["failures"] = [str(name) for name, _code in result.failures]
+        ended["failure"] = result.failure
         ended.setdefault("reason", f"failed: {result.failures[0][0]}")
     if result.code == 130:
         ended.setdefault("reason", "interrupted")
