@@ -52,10 +52,14 @@ def leader_block_readers(groups: list[list[int]], mode: str, impairments) -> int
                for ids in groups)
 
 
-def diverged(name: str, k: int, delta: float) -> NodeFailure:
-    """The one-line failure of an agent whose state left the finite range at round k."""
+def diverged(name: str, k: int, delta: float, cfg=None) -> NodeFailure:
+    """The one-line failure of an agent whose state left the finite range at round k; with
+    its ``cfg`` (AgentConfig) it says what was tried and what the docs say about the tuner."""
+    from netmrac.model.advice import config_advice, tuner_note
+
+    advice = config_advice(cfg) if cfg is not None else tuner_note("")
     return NodeFailure(f"{name}: diverged (non-finite or > {DIVERGENCE_BOUND:g} state) at "
-                       f"t = {k * delta:.4g} s (round {k}); lower tuner.gamma or timing.dt")
+                       f"t = {k * delta:.4g} s (round {k}); {advice}")
 
 
 class GroupDriver:
@@ -202,7 +206,7 @@ class GroupDriver:
         """Round k is next: fail on a diverged state; look up the listeners at a new batch."""
         bad = self.core.diverged()
         if bad is not None:
-            raise diverged(agent_node(bad), k, self.delta)
+            raise diverged(agent_node(bad), k, self.delta, self.members[0].cfg)
         if k % self.batch_size == 0:
             self._listened()
 

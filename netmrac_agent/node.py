@@ -365,7 +365,7 @@ class AgentNode(Node):
 
     def _check_finite(self, k):
         if not self.core.finite():
-            raise diverged(self.get_name(), k, self.cfg.delta)
+            raise diverged(self.get_name(), k, self.cfg.delta, self.cfg)
 
     @property
     def is_lead(self) -> bool:

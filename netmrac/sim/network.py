@@ -169,10 +169,11 @@ def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:
     col = int(bad_cols[0])
     agent = fs.agent_of_column(col) + 1
     t = bad_round * scenario.timing.delta
+    from netmrac.model.advice import scenario_advice
+
     raise RunError(f"{scenario.source}: the run diverged: agent {agent} has a non-finite or "
-                   f"huge state (> {DIVERGENCE_BOUND:g}) at t = {t:.4g} s "
-                   f"({scenario.timing.coupling} coupling, dt = {scenario.timing.dt:g} s); "
-                   "lower tuner.gamma / tuner.beta or timing.dt")
+                   f"huge state (> {DIVERGENCE_BOUND:g}) at t = {t:.4g} s; "
+                   f"{scenario_advice(scenario)}")
 
 
 def _trajectory(scenario, fs, Q, r, y_l, mode) -> Trajectory:
