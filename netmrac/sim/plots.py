@@ -5,7 +5,8 @@ their network errors. Every agent has its own colour from a qualitative palette
 (:func:`agent_palette`: tab10, then tab20's light hues, then tab20b/tab20c) and the line style
 of its layer q (hops from the leader), the same style in every figure. The legend sits outside
 the axes, so it covers no data at m = 13 and beyond; above :data:`LEGEND_AGENTS` agents it
-lists the layers. θ*_i (Eq. 23) is a dotted line in the agent's colour on each gain's plot.
+lists the layers. θ*_i (Eq. 23) is a dotted line in the agent's colour on each gain's plot;
+beyond :data:`GAINS_AS_ERRORS` agents the gains plot shows θ_i − θ*_i around a zero line instead.
 Titles name the run and, when the trajectory is a cut of it (``--from``/``--to``, or a run that
 ended early), its time window. Signal values are in the plant's arbitrary units (a.u.); gains
 are ratios of them (dimensionless).
@@ -42,6 +43,7 @@ STAR_STYLE = {"lw": 1.7, "dash_capstyle": "round"}     # theta*: lines of round 
 STAR_DOT = 2.4                  # dot spacing (x line width); coinciding theta*: dots take turns
 STAR_REACH = 0.75               # a gain axis widens by up to this x its range to take in theta*
 STAR_LISTED = 13                # theta* beyond the axis: values listed up to this many agents
+GAINS_AS_ERRORS = 5             # more agents: the gains plot shows theta_i - theta*_i
 
 
 def agent_palette(n: int) -> list[tuple[float, float, float]]:
@@ -306,6 +308,8 @@ def _inputs(fig, traj, styles: list[dict], what: str):
 
 
 def _gains(fig, traj, styles: list[dict], what: str, theta_star: np.ndarray):
+    if traj.m > GAINS_AS_ERRORS and np.isfinite(theta_star).all():
+        return _gain_errors(fig, traj, styles, what, theta_star)
     from matplotlib.lines import Line2D
 
     p = traj.theta.shape[2]
@@ -320,6 +324,26 @@ def _gains(fig, traj, styles: list[dict], what: str, theta_star: np.ndarray):
                         "beyond the axis, listed"]
     _label(ax, [f"{n} [–]" for n in gain_names(p)], f"Adaptive gains $\\theta_i$ — {what}")
     _legend(fig, traj, styles, extra_handles, extra_labels)
+    return fig
+
+
+def _gain_errors(fig, traj, styles: list[dict], what: str, theta_star: np.ndarray):
+    """theta_i - theta*_i per component: every agent's target is the zero line, so many
+    agents' theta* do not stack into a band of dotted lines (m > :data:`GAINS_AS_ERRORS`)."""
+    from matplotlib.lines import Line2D
+
+    p = traj.theta.shape[2]
+    ax = _axes_column(fig, p)
+    error = traj.theta - theta_star[None, :, :]
+    for j in range(p):
+        _lines(ax[j], traj, error[:, :, j], styles)
+        ax[j].axhline(0.0, color="black", lw=0.9, zorder=2.5)
+    symbols = gain_names(p)
+    stars = [name.replace(r"\theta", r"\theta^*", 1) for name in symbols]
+    _label(ax, [f"{n} − {s} [–]" for n, s in zip(symbols, stars)],
+           f"Gain errors $\\theta_i - \\theta^*_i$ (Eq. 23; 0 = matched) — {what}")
+    _legend(fig, traj, styles, [Line2D([], [], color="black", lw=0.9)],
+            ["$\\theta_i = \\theta^*_i$"])
     return fig
 
 

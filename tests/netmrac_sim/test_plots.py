@@ -118,7 +118,23 @@ def _star_artists(ax) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("which", ["star-5", "random-13"])
+def test_many_agents_show_gain_errors_around_zero(traj13):
+    """Beyond GAINS_AS_ERRORS agents the gains plot draws theta_i - theta*_i: one zero line per
+    panel instead of m dotted theta* lines (which at m = 13 formed one band)."""
+    axes = plots.trajectory_figures(traj13, "gains", pyplot=False)["gains"].axes
+    p = traj13.theta.shape[2]
+    assert len(axes) == p and traj13.m > plots.GAINS_AS_ERRORS
+    for j, ax in enumerate(axes):
+        assert _star_artists(ax) == {"lines": {(0.0, "black")}, "listed": set()}   # zero only
+        curves = [line for line in ax.get_lines() if len(line.get_xdata()) == len(traj13.t)]
+        assert len(curves) == traj13.m
+        np.testing.assert_allclose(curves[0].get_ydata(),
+                                   traj13.theta[:, 0, j] - traj13.theta_star[0, j])
+    assert "theta_i - \\theta^*_i" in axes[0].get_title()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("which", ["star-5"])
 def test_theta_star_is_visible_for_every_agent_and_gain(traj, traj13, which):
     import matplotlib.colors as mcolors
 
