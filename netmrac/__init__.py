@@ -115,7 +115,8 @@ def load_graph(path: str | _Path) -> Graph:
     return _load_graph(graph_path(path))
 
 
-def simulate(scenario: Scenario) -> Trajectory:
+def simulate(scenario: Scenario, *,
+             progress: str | _Callable[[int, int], None] | None = "auto") -> Trajectory:
     """Simulate the whole network in this process, in the scenario's ``timing.coupling``.
 
     Each agent integrates its plant (Eq. 1), filters (Eqs. 14-15) and tuner (Eqs. 22, 33-35)
@@ -128,6 +129,9 @@ def simulate(scenario: Scenario) -> Trajectory:
     ----------
     scenario : Scenario
         From :func:`load_scenario`, possibly changed with :meth:`Scenario.with_`.
+    progress : "auto", callable or None
+        ``"auto"``: a stderr line with the rounds done and their rate, once the run has taken
+        more than 2 s; a callable ``progress(done, total)`` in rounds; None: nothing.
 
     Returns
     -------
@@ -146,14 +150,15 @@ def simulate(scenario: Scenario) -> Trajectory:
     >>> round(traj.norms()["network"]["l2_sampled"], 2)
     77.19
     """
+    from netmrac.base.progress import progress_callback
     from netmrac.sim.network import simulate as _simulate
 
-    return _simulate(scenario)
+    return _simulate(scenario, progress=progress_callback(progress, "simulate"))
 
 
 def simulate_batch(scenarios: _Sequence[Scenario], *, errors: str = "raise",
                    summarise: _Callable[[Trajectory], _Any] | None = None,
-                   progress: _Callable[[int, int], None] | None = None) -> list:
+                   progress: str | _Callable[[int, int], None] | None = "auto") -> list:
     """Simulate many scenarios in one integration; same results as :func:`simulate`.
 
     Scenarios that share a controller design, reference, leader and timing advance together
@@ -169,8 +174,10 @@ def simulate_batch(scenarios: _Sequence[Scenario], *, errors: str = "raise",
     summarise : callable, optional
         Applied to each Trajectory before it is kept (e.g. ``Trajectory.norms``), so that a
         long sweep does not hold every trajectory in memory.
-    progress : callable, optional
-        ``progress(done, total)`` in rounds, called every few hundred rounds.
+    progress : "auto", callable or None
+        ``"auto"``: a stderr line with the rounds done (over all scenarios) and their rate,
+        once the batch has taken more than 2 s; a callable ``progress(done, total)`` in
+        rounds, called every few hundred rounds; None: nothing.
 
     Returns
     -------
@@ -186,9 +193,11 @@ def simulate_batch(scenarios: _Sequence[Scenario], *, errors: str = "raise",
     >>> [type(run).__name__ for run in runs]
     ['Trajectory', 'Trajectory']
     """
+    from netmrac.base.progress import progress_callback
     from netmrac.sim.batch import simulate_batch as _simulate_batch
 
-    return _simulate_batch(scenarios, errors=errors, summarise=summarise, progress=progress)
+    return _simulate_batch(scenarios, errors=errors, summarise=summarise,
+                           progress=progress_callback(progress, "simulate_batch"))
 
 
 def launch(scenario: Scenario | str | _Path, *, mode: str = "sync", group: int = 0,

@@ -55,6 +55,9 @@ def run(args: argparse.Namespace) -> int:
     fmt = "csv" if args.csv else "md" if args.md else "text"
     labels = unique_labels([bag_label(b) for b in args.bags])
     analyses = []
+    from netmrac.base.progress import Progress
+
+    progress = Progress("analyze", unit="bags", quiet=args.verbosity < 0, delay=2.0)
     for bag, label in zip(args.bags, labels):
         LOG.debug(f"reading {bag}")
         analysis = analyse_bag(bag, args.t0, args.t1, label, scenario=args.scenario,
@@ -62,6 +65,7 @@ def run(args: argparse.Namespace) -> int:
         for note in analysis.warnings:
             LOG.warning(note)
         analyses.append(analysis)
+        progress(len(analyses), len(args.bags))
 
     if args.json:
         reports = [a.report for a in analyses]

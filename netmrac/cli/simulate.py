@@ -36,7 +36,10 @@ def run(args: argparse.Namespace) -> int:
     LOG.debug(f"scenario {scenario.source}: {scenario.m} agents, graph "
               f"{scenario.graph.name}")
     t0 = time.perf_counter()
-    traj = simulate(scenario)
+    from netmrac.base.progress import Progress
+
+    traj = simulate(scenario, progress=Progress("simulate", quiet=args.verbosity < 0,
+                                                 delay=1.0))
     LOG.debug(f"simulated {len(traj.t)} samples in {time.perf_counter() - t0:.2f} s wall")
     report = norms_report(traj)
     if args.json:

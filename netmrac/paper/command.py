@@ -36,6 +36,7 @@ import numpy as np
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, run_cli
 from netmrac.base.files import path_exists
+from netmrac.base.progress import Progress
 from netmrac.paper import cells as C
 from netmrac.paper import defects, figures, search, sweep, tables, verdicts
 
@@ -119,28 +120,6 @@ def _select_file_backend() -> None:
     if "MPLBACKEND" not in os.environ:
         import matplotlib
         matplotlib.use("Agg")
-
-
-class Progress:
-    """A single stderr line ``label  42% (8400/20000 rounds, 3 s)`` updated in place.
-
-    On a terminal it is redrawn every 0.2 s; otherwise a line is printed every 10 s.
-    """
-
-    def __init__(self, label: str, *, quiet: bool = False):
-        self.label, self.t0, self.last = label, time.monotonic(), 0.0
-        self.tty = sys.stderr.isatty()
-        self.quiet = quiet
-
-    def __call__(self, done: int, total: int) -> None:
-        now = time.monotonic()
-        if self.quiet or (done < total and now - self.last < (0.2 if self.tty else 10.0)):
-            return
-        self.last = now
-        text = (f"{self.label}  {100 * done / max(total, 1):3.0f}% ({done}/{total} rounds, "
-                f"{now - self.t0:.0f} s)")
-        print(("\r" if self.tty else "") + text, end="" if self.tty and done < total else "\n",
-              file=sys.stderr, flush=True)
 
 
 @dataclass

@@ -32,6 +32,7 @@ from netmrac.sim.trajectory import Trajectory
 
 CONSTANT_BLOCK = 4096   # rounds whose input-only constants are made at once
 CHECK_EVERY = 50         # rounds between divergence checks (a diverged state stays non-finite)
+PROGRESS_EVERY = 500     # rounds between progress calls (a multiple of CHECK_EVERY)
 
 
 def leader_outputs(scenario) -> tuple[np.ndarray, np.ndarray]:
@@ -43,8 +44,10 @@ def leader_outputs(scenario) -> tuple[np.ndarray, np.ndarray]:
     return scenario.reference(t), y
 
 
-def simulate(scenario) -> Trajectory:
-    """Simulate ``scenario`` in process; raise RunError naming agent and time on divergence."""
+def simulate(scenario, progress=None) -> Trajectory:
+    """Simulate ``scenario`` in process; raise RunError naming agent and time on divergence.
+
+    ``progress(done, total)`` (rounds), if given, is called every few hundred rounds."""
     tm = scenario.timing
     fs = FollowerSet([follower_params(a) for a in scenario.agents], controller_params(scenario))
     W = scenario.graph.adjacency
@@ -58,11 +61,13 @@ def simulate(scenario) -> Trajectory:
     zeros = np.zeros(fs.count)
     with np.errstate(all="ignore"):      # a diverging run is reported by _diverged
         if tm.coupling == "continuous":
-            _run_continuous(scenario, fs, Q, q, W, a_l, laplacian)
+            _run_continuous(scenario, fs, Q, q, W, a_l, laplacian, progress)
         else:
-            _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros)
+            _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros, progress)
     if not (Q.max() < DIVERGENCE_BOUND and Q.min() > -DIVERGENCE_BOUND):   # NaN fails too
         _diverged(scenario, fs, Q)
+    if progress is not None:
+        progress(K, K)
     return trajectory_from_states(scenario, fs, Q, r, y_l)
 
 
@@ -76,7 +81,8 @@ def trajectory_from_states(scenario, fs: FollowerSet, Q: np.ndarray, r: np.ndarr
     return _trajectory(scenario, fs, Q, r, y_l, "inprocess")
 
 
-def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) -> None:
+def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros,
+                progress=None) -> None:
     """Fill Q with the state at every round; on divergence the rows after it are NaN."""
     tm = scenario.timing
     K, substeps = tm.rounds, tm.substeps
@@ -95,26 +101,30 @@ def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros) ->
         for _ in range(substeps):
             step()
 
-    _record_rounds(Q, q, K, advance_round)
+    _record_rounds(Q, q, K, advance_round, progress)
 
 
-def _run_continuous(scenario, fs, Q, q, W, a_l, laplacian) -> None:
+def _run_continuous(scenario, fs, Q, q, W, a_l, laplacian, progress=None) -> None:
     """Fill Q with the state every Delta of the network integrated as one ODE."""
     tm = scenario.timing
     K, substeps = tm.rounds, tm.substeps
     coupling = ContinuousCoupling(fs, W, a_l, laplacian, leader_stages(scenario), tm)
     coupling.stepper.load(q)
-    _record_rounds(Q, coupling.stepper.q, K, lambda k: coupling.run(k * substeps, substeps))
+    _record_rounds(Q, coupling.stepper.q, K, lambda k: coupling.run(k * substeps, substeps),
+                   progress)
 
 
-def _record_rounds(Q, q, rounds, advance_round) -> None:
+def _record_rounds(Q, q, rounds, advance_round, progress=None) -> None:
     """Q[k] = q at every round k = 0..rounds, ``advance_round(k)`` (in place on q) between;
     checked every CHECK_EVERY rounds, the rows after a diverged one are NaN."""
     for k in range(rounds + 1):
         Q[k] = q
-        if k % CHECK_EVERY == 0 and not np.abs(q).max() < DIVERGENCE_BOUND:
-            Q[k + 1:] = np.nan
-            return
+        if k % CHECK_EVERY == 0:
+            if not np.abs(q).max() < DIVERGENCE_BOUND:
+                Q[k + 1:] = np.nan
+                return
+            if progress is not None and k % PROGRESS_EVERY == 0:
+                progress(k, rounds)
         if k < rounds:
             advance_round(k)
 
