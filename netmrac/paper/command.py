@@ -129,6 +129,7 @@ class Output:
 
     directory: Path
     quiet: bool = False
+    t_note: str = ""        # appended to every figure's title (a T that is not the paper's)
 
     def note(self, text: str) -> None:
         """Print a human message (not with ``-q``)."""
@@ -150,6 +151,9 @@ class Output:
 
     def figure(self, fig: Figure, name: str) -> Path:
         """Write ``fig`` as the PNG ``name``."""
+        title = getattr(fig, "_suptitle", None)
+        if self.t_note and title is not None and self.t_note not in title.get_text():
+            fig.suptitle(title.get_text() + self.t_note, fontsize=title.get_fontsize())
         path = figures.save_figure(fig, self.directory / name)
         self.note(f"wrote {path}")
         return path
@@ -263,12 +267,28 @@ def table_figures(output: Output, results, form: str) -> None:
         output.figure(figures.figure2b(results, form), f"fig2b_{form}.png")
 
 
+def duration_note(output: Output, timing: dict | None, markdown: list[str]) -> None:
+    """When T is not the paper's: say so on the console and in the Markdown, and mark every
+    figure's title (``output.t_note``); the norms then cover a different run."""
+    paper_t = C.paper_scenario("star", 1).timing.duration
+    t = (timing or {}).get("duration")
+    if t is None or float(t) == paper_t:
+        return
+    text = (f"T = {float(t):g} s, not the paper's {paper_t:g} s: the norms cover {float(t):g} s "
+            "of each run, so their ratios to the paper's values and the verdicts do not compare "
+            "like with like")
+    print(text)
+    markdown += ["", f"**{text}.**"]
+    output.t_note = f" [T = {float(t):g} s, paper: {paper_t:g} s]"
+
+
 def run_tables(output: Output, table: str, forms, timing=None, *, ros: bool = False) -> int:
     """Tables T3 and/or T2 with verdicts and figures; ``paper.json``, ``paper.md``."""
     coupling = (timing or {}).get("coupling", "sampled")
     markdown = ["# Tables T3 and T2 of the paper, regenerated",
                 "", "Each cell: ours (paper) ×ours/paper. Settings: docs/paper-reproduction.md.",
                 "", f"Computed with {COUPLING_NOTES[coupling]}."]
+    duration_note(output, timing, markdown)
     all_results, timings = [], {}
     for form in forms:
         cells = []
@@ -319,6 +339,7 @@ def run_tuners(output: Output, forms, timing=None) -> int:
                 f"graph (seed {search.SEARCH_SEED}); each tuner's best is re-run on the random "
                 f"graphs of seeds {search.CHECK_SEEDS}. Diverged runs count as unstable points. "
                 f"Computed with {COUPLING_NOTES[(timing or {}).get('coupling', 'sampled')]}."]
+    duration_note(output, timing, markdown)
     coupling = (timing or {}).get("coupling", "sampled")
     data = {"settings": settings(timing), "coupling": coupling,
             "grid": search.TUNER_GRID, "seed": search.SEARCH_SEED,
