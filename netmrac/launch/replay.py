@@ -100,6 +100,7 @@ class ReplayOptions:
     timeline: str = "auto"
     wait_count: int = 1
     discovery_time: float = DISCOVERY_S
+    progress: bool = True      # a stderr progress line (messages, rate) after 2 s; not with -q
 
 
 def qos_from_offered(text: str, source: str = "offered_qos_profiles"):
@@ -328,6 +329,7 @@ class Player:
             self.clock_pub = node.create_publisher(Clock, CLOCK, plan.clock_qos)
         self.created = time.monotonic()
         self.published = 0
+        self.progress = None       # progress(done, total) in messages, every 200 of them
         self.lag: int | None = None        # see prepare()
 
     def all_publishers(self) -> list:
@@ -405,6 +407,9 @@ class Player:
                                   f"not a CDR {_type}", "a bag whose messages are what their "
                                   "topic's type says") from None
             self.published += 1
+            if self.progress is not None and self.published % 200 == 0:
+                total = self.plan.message_count
+                self.progress(min(self.published % total or total, total), total)
 
     def _messages(self) -> Iterator[RawMessage]:
         for message in self.bag.messages(self.topics):
@@ -434,6 +439,10 @@ def replay(plan: ReplayPlan, ros_args: list[str] | None = None, out=sys.stdout) 
     try:
         node = rclpy.create_node("netmrac_replay")
         player = Player(node, plan)
+        if opts.progress:
+            from netmrac.base.progress import Progress
+
+            player.progress = Progress("replay", unit="messages", delay=2.0)
         player.prepare()
         timeline = ("simulated time (header stamps)" if plan.timeline == "sim"
                     else "recorded wall-clock times")
@@ -580,7 +589,8 @@ def run(args, ros_args: list[str] | None = None) -> int:
     check_replay_options(args)
     wait, count = _wait_request(args.wait_subscribers)
     opts = ReplayOptions(args.rate, args.loop, args.topics, args.clock, wait, args.wait_timeout,
-                         args.timeline, count, args.discovery_time)
+                         args.timeline, count, args.discovery_time,
+                         progress=getattr(args, "verbosity", 0) >= 0)
     plan = plan_replay(args.bag, opts)
 
     def terminate(signum, frame) -> None:
