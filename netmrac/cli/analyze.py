@@ -53,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
                           "T1 >= T0")
     output_dir(args.plot, "--plot")
     fmt = "csv" if args.csv else "md" if args.md else "text"
+    args.bags = _distinct(args.bags)
     labels = unique_labels([bag_label(b) for b in args.bags])
     analyses = []
     from netmrac.base.progress import Progress
@@ -103,3 +104,21 @@ def _print_one(analysis, fmt: str) -> None:
     for title, table in agent_tables(analysis.report):
         print(f"\n### {title}\n" if fmt == "md" else f"\n{title}")
         print(render(table, fmt))
+
+
+def _distinct(bags: list[str]) -> list[str]:
+    """``bags`` without repeats of one bag under another name (``runs/*/bag`` also matches
+    ``runs/latest/bag``, a link to the newest run): each bag once, under the name that is not
+    through a link when there is one, in the order of those names."""
+    import os
+
+    names: dict[str, list[str]] = {}
+    for bag in bags:
+        names.setdefault(os.path.realpath(bag), []).append(bag)
+    out = []
+    for real, same in names.items():
+        direct = [b for b in same if os.path.abspath(b) == real]
+        out.append((direct or same)[0])
+        if len(same) > 1:
+            LOG.debug(f"{', '.join(same)} are one bag ({real}): analysed once")
+    return sorted(out, key=bags.index)

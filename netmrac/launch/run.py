@@ -300,10 +300,10 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
             if result.failures:
                 first = result.failures[0][0]
                 named = isinstance(first, str) and len(first) < 40
-                result.failure = _last_error(sup, first) if named and first in sup.names() \
-                    else str(first)
-                _write_stop_note(stop_note, (f"stopped by the launcher: {first} failed: "
-                                             f"{result.failure}") if named else
+                result.failure = _last_error(sup, first, fallback=False) \
+                    if named and first in sup.names() else str(first)
+                _write_stop_note(stop_note, f"stopped by the launcher: {first} failed" + (
+                    f": {result.failure}" if result.failure else "") if named else
                                  "stopped by the launcher: the start failed")
         finally:
             others = [s.name for s in specs if s.name != "recorder" and s.name in sup.names()]
@@ -468,12 +468,14 @@ def _stop_hung_in_teardown(sup: Supervisor) -> None:
                   flush=True)
 
 
-def _last_error(sup: Supervisor, name: str) -> str:
-    """The last ``error:`` line of child ``name`` (without the prefix), else its last line."""
+def _last_error(sup: Supervisor, name: str, fallback: bool = True) -> str:
+    """The last ``error:`` line of child ``name`` (without the prefix); else (``fallback``)
+    its last line, or ""."""
     lines = [ln for ln in sup.output(name) if ln.strip()]
-    last = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")][-1:] \
-        or lines[-1:] or ["(no output)"]
-    return last[0]
+    errors = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")]
+    if errors:
+        return errors[-1]
+    return (lines[-1] if lines else "(no output)") if fallback else ""
 
 
 def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:

@@ -116,7 +116,7 @@ def explained(root: Path, launchers):
 
 def single_bag(out: Path) -> Path:
     """The bag directory of the only run folder under ``out``."""
-    bags = sorted(out.glob("*/bag"))
+    bags = sorted(b for b in out.glob("*/bag") if b.parent.name != "latest")
     assert len(bags) == 1, f"expected one run folder with a bag in {out}, found {bags}"
     return bags[0]
 

@@ -98,3 +98,15 @@ def test_nm_launch_is_the_function_after_the_subpackage_is_imported():
 
     assert callable(nm.launch) and nm.launch.__module__ == "netmrac"
     assert "Examples" in nm.launch.__doc__
+
+
+def test_analyze_reads_a_bag_once_when_latest_names_it_again(tmp_path):
+    """``netmrac analyze runs/*/bag`` also matches ``runs/latest/bag``: analysed once."""
+    from netmrac.cli.analyze import _distinct
+
+    (tmp_path / "runs" / "run-1" / "bag").mkdir(parents=True)
+    (tmp_path / "runs" / "run-2" / "bag").mkdir(parents=True)
+    point_latest(tmp_path / "runs" / "run-2")
+    bags = sorted(str(p) for p in (tmp_path / "runs").glob("*/bag"))
+    assert len(bags) == 3
+    assert _distinct(bags) == [str(tmp_path / "runs" / n / "bag") for n in ("run-1", "run-2")]

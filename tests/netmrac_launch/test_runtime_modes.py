@@ -168,7 +168,7 @@ def test_ctrl_c_leaves_a_readable_bag(tmp_path):
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 130, "".join(lines) + rest
-    bags = list((tmp_path / "runs").glob("*/bag"))
+    bags = [b for b in (tmp_path / "runs").glob("*/bag") if b.parent.name != "latest"]
     assert len(bags) == 1 and (bags[0] / "metadata.yaml").exists()
     assert len(load_run(bags[0]).trajectory.t) > 10
     assert "network" in rest        # the summary table was printed

@@ -44,7 +44,7 @@ def _kill_mid_run(tmp_path, needle: str, name: str):
     assert code == 1, run.text
     k = int(re.search(rf"error: {name} stopped after round (\d+)", run.text).group(1))
     assert 0 < k < scenario.timing.rounds, run.text
-    bags = list((tmp_path / "runs").glob("*/bag"))
+    bags = [b for b in (tmp_path / "runs").glob("*/bag") if b.parent.name != "latest"]
     assert len(bags) == 1 and (bags[0] / "metadata.yaml").exists(), run.text
     return scenario, k, _load(bags[0]), run.text
 
@@ -109,7 +109,7 @@ def test_recorder_killed_stops_the_run(tmp_path):
     assert "leader: 12000 rounds in" not in run.text
     # the bag was never closed (no metadata.yaml); what reached the file (whole MCAP chunks)
     # is readable with a warning, or -- killed before the first chunk -- it says it is empty
-    bags = list((tmp_path / "runs").glob("*/bag"))
+    bags = [b for b in (tmp_path / "runs").glob("*/bag") if b.parent.name != "latest"]
     assert len(bags) == 1 and not (bags[0] / "metadata.yaml").exists()
     from netmrac.bag import TruncatedBagWarning
     from netmrac.base.errors import ConfigError

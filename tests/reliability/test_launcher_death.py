@@ -38,7 +38,7 @@ def _wait_gone(pids, timeout: float) -> list[int]:
 
 
 def _only_bag(tmp_path):
-    bags = list((tmp_path / "runs").glob("*/bag"))
+    bags = [b for b in (tmp_path / "runs").glob("*/bag") if b.parent.name != "latest"]
     assert len(bags) == 1, bags
     return bags[0]
 
