@@ -192,7 +192,7 @@ C40_LIKE = {"reference": {"kind": "sines",
 
 
 def _divergence_time(exc: RunError) -> float:
-    match = re.search(r"agent (\d+) .* at t = ([0-9.]+) s \((\w+) coupling", str(exc))
+    match = re.search(r"agent (\d+) .* at t = ([0-9.]+) s; .*, (\w+) coupling", str(exc))
     assert match, str(exc)
     return float(match.group(2))
 
@@ -200,7 +200,7 @@ def _divergence_time(exc: RunError) -> float:
 @pytest.mark.slow
 def test_a_c40_like_run_diverges_near_4_4_s_in_continuous_time():
     s = scenario("cyclic", 13, kind="ht2", duration=4.8, **C40_LIKE)
-    with pytest.raises(RunError, match=r"diverged: agent \d+ .*\(continuous coupling") as info:
+    with pytest.raises(RunError, match=r"diverged: agent \d+ .*, continuous coupling") as info:
         simulate(s)
     assert 4.2 <= _divergence_time(info.value) <= 4.7
     [batched] = simulate_batch([s], errors="return")

@@ -255,7 +255,8 @@ def test_the_installed_command_launches_an_experiment(install: Path, tmp_path: P
                            "--duration", "0.05", "--out", str(tmp_path / "runs")], env=env,
                           capture_output=True, text=True, timeout=180, cwd="/")
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    (run_dir,) = (tmp_path / "runs").iterdir()
+    (run_dir,) = [p for p in (tmp_path / "runs").iterdir() if p.name != "latest"]
+    assert (tmp_path / "runs" / "latest").resolve() == run_dir.resolve()
     logged = (run_dir / "logs").rglob("*")
     assert not any("Traceback" in p.read_text(errors="replace") for p in logged if p.is_file())
     ran = load_run(run_dir / "bag").trajectory
