@@ -31,6 +31,7 @@ import numpy as np
 import yaml
 
 from netmrac.base.errors import ConfigError, quote
+from netmrac.base.files import write_file
 from netmrac.base.yamlfile import Fields, read_yaml
 
 LEADER = "leader"
@@ -40,6 +41,28 @@ MAX_AGENTS = 1000
 matrix or node is made, so ``agents: 1000000000`` is one line, not minutes and a MemoryError."""
 
 Neighbour = int | str
+
+
+class ReadOnlyDict(dict):
+    """A dict that cannot be changed after it is made: a Graph's validated weights (a change
+    would run unchecked). Reads, copies (``dict(w)``), pickling and ``==`` work as for a dict."""
+
+    def _refuse(self, *args, **kwargs):
+        raise TypeError("a Graph's weights are read-only (they were validated): build a new "
+                        "Graph(name=..., m=..., weights=...) from a changed copy, dict(row)")
+
+    __setitem__ = __delitem__ = __ior__ = _refuse
+    clear = pop = popitem = setdefault = update = _refuse
+
+    def __reduce__(self):
+        return (type(self), (dict(self),))
+
+    def __copy__(self):
+        return self
+
+    def __deepcopy__(self, memo):
+        return self
+
 _KEYS = ("name", "agents", "weights", "description")
 
 
@@ -55,7 +78,8 @@ class Graph:
         Number of followers; their ids are 1..m.
     weights : dict[int, dict[int | str, float]]
         ``weights[i][j] = w_ij`` > 0, the weight agent i gives in-neighbour j (an id or
-        :data:`LEADER`). Stored canonically: rows by id, leader first. Treat as read-only.
+        :data:`LEADER`). Stored canonically: rows by id, leader first, as read-only mappings
+        (:class:`ReadOnlyDict`: a change after the checks would run unchecked).
     source : str
         Where the graph came from (file name or ``"<generated ...>"``); used in error messages,
         ignored by ``==``.
@@ -205,8 +229,8 @@ def _checked_weights(source: str, m: int, weights: Any) -> dict[int, dict[Neighb
             raise ConfigError(source, where, f"weights sum to {total:.12g}, not 1",
                               "in-weights, leader included, summing to 1: D = I, Section 2")
         ordered = sorted(row, key=lambda j: (j != LEADER, j if j != LEADER else 0))
-        out[i] = {(j if j == LEADER else int(j)): float(row[j]) for j in ordered}
-    return out
+        out[i] = ReadOnlyDict({(j if j == LEADER else int(j)): float(row[j]) for j in ordered})
+    return ReadOnlyDict(out)
 
 
 def _check_network(graph: Graph) -> None:
@@ -310,8 +334,11 @@ def save_graph(graph: Graph, path: str | Path) -> None:
     >>> nm.load_graph("path_3.yaml") == nm.path_graph(3)        # doctest: +SKIP
     True
     """
+    if not isinstance(graph, Graph):
+        raise ConfigError("save_graph", "graph", f"is {quote(graph)}",
+                          "a Graph (load_graph, make_graph, star_graph, ...)")
     try:
-        Path(path).write_text(dump_graph_yaml(graph), encoding="utf-8")
+        write_file(path, dump_graph_yaml(graph))
     except OSError as exc:
         raise ConfigError(str(path), "", f"cannot write file: {exc.strerror or exc}",
                           "a writable path") from None

@@ -30,7 +30,8 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Int64, String
 
 from netmrac.base.errors import ConfigError, quote
-from netmrac.base.files import read_input_text
+from netmrac.base.files import (make_dir, move_aside, read_input_text, remove_own_file,
+                                write_file)
 from netmrac.base.yamlfile import parse_json
 from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (CLOCK, JOINT_STATE, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY,
@@ -66,7 +67,8 @@ PARAMETERS = {
     "run.scenario_file": ParamDoc("absolute path of the scenario file attached to the bag"),
     "run.graph_file": ParamDoc("absolute path of the graph file attached to the bag"),
     "run.info_json": ParamDoc("the run's metadata as JSON text (attached to the bag)"),
-    "run.id": ParamDoc("id of the launch (a restarted recorder recognises its own attempt)"),
+    "run.id": ParamDoc("id of the launch (a restarted recorder moves its own earlier attempt "
+                       "aside)"),
     "run.stop_file": ParamDoc("absolute path of the launcher's stop note (why a run ended)"),
 }
 """The descriptors ``ros2 param describe recorder NAME`` shows (ranges: the validators')."""
@@ -94,7 +96,9 @@ class RecorderNode(Node):
         self.sync = cfg.mode == "sync"
         self.window = cfg.window
         self.timeout = cfg.timeout
-        self.marker = _claim_bag_dir(cfg.bag_path, cfg.run_id)
+        self.marker, earlier = _claim_bag_dir(cfg.bag_path, cfg.run_id)
+        if earlier:
+            say(self, earlier)
         self.stop_file = cfg.stop_file
         self.writer = BagWriter(cfg.bag_path)
         write_run_files(self.writer, scenario, graph, cfg.run_info)
@@ -239,7 +243,7 @@ class RecorderNode(Node):
         last = self.complete if self.sync else max(self.last.values(), default=-1)
         record = write_end_record(self.writer, _end_reason(self.stop_file), last, self.rounds)
         self.writer.close()
-        self.marker.unlink(missing_ok=True)
+        remove_own_file(self.marker)
         say(self, f"recorder: {self.writer.message_count} messages in {self.writer.bag_dir}"
             + ("" if record.complete else f"; ended early at round {last} of {self.rounds}: "
                f"{record.reason}"))
@@ -272,52 +276,62 @@ MARKER_SUFFIX = ".netmrac-recording"
 """``<parent>/.<bag name>.netmrac-recording`` holds the run id of the recording in progress."""
 
 
-def _claim_bag_dir(bag: Path, run_id: str) -> Path:
-    """Make sure the bag goes into a new or empty directory, or replaces this run's own attempt.
+def _claim_bag_dir(bag: Path, run_id: str) -> tuple[Path, str]:
+    """Make sure the bag goes into a new or empty directory; an earlier attempt of this run is
+    moved aside, never deleted.
 
-    A directory holding anything else is refused with one line and nothing is deleted. The
-    recording is then marked (before the first byte of the bag) with ``run_id`` in
-    :data:`MARKER_SUFFIX`, which is how a recorder restarted by the launcher recognises its
-    own interrupted attempt: a directory of ``.mcap`` files and no ``metadata.yaml``, marked
-    with the same run id. Returns the marker (removed once the bag is closed).
+    Recorded data is never deleted or truncated (docs/reliability.md, "Restarting the
+    recorder"). A directory holding files is taken only when the marker
+    :data:`MARKER_SUFFIX` beside it holds this run's id (``run.id``): it is then an attempt
+    of this run that did not close its bag (killed, or restarted by the launcher), and it is
+    renamed, whole and unchanged, to ``<bag>.attempt-<n>`` beside it, said in one line. Any
+    other directory with files is refused with one line and nothing is changed. The recording
+    is then marked (before the first byte of the bag). Returns the marker (removed once the
+    bag is closed) and the line about an attempt moved aside ('' if none).
     """
     src = SOURCE
     marker = bag.parent / f".{bag.name}{MARKER_SUFFIX}"
+    earlier = ""
     if os.path.lexists(bag):
         if bag.is_symlink() or not bag.is_dir():
             raise ConfigError(src, "bag.path", f"{bag} exists and is not a directory",
                               "a new or empty directory for the bag")
         files = sorted(bag.iterdir())
-        ours = bool(files) and bool(run_id) and _marker_run_id(marker) == run_id and all(
-            f.suffix == ".mcap" and f.is_file() and not f.is_symlink() for f in files)
+        ours = bool(files) and bool(run_id) and _marker_run_id(marker) == run_id
         if files and not ours:
             names = ", ".join(f.name for f in files[:3]) + (", ..." if len(files) > 3 else "")
             raise ConfigError(src, "bag.path", f"{bag} already holds {len(files)} file(s) "
-                              f"({quote(names)}) that this run did not write; nothing was "
-                              "deleted", "a new or empty directory for the bag")
-        for f in files:              # this run's own interrupted attempt (same run id)
-            f.unlink()
+                              f"({quote(names)}) that are not an unfinished recording of this "
+                              "run (run.id); nothing was deleted or changed",
+                              "a new or empty directory for the bag")
+        if files:                    # this run's own unfinished attempt: kept, moved aside
+            size = sum(f.lstat().st_size for f in files)
+            try:
+                aside = move_aside(bag)
+            except OSError as exc:
+                raise ConfigError(src, "bag.path", f"{bag} holds an unfinished recording of "
+                                  f"this run that cannot be moved aside ({exc.strerror or exc})"
+                                  "; nothing was changed", "a bag directory whose parent is "
+                                  "writable") from None
+            earlier = (f"recorder: {bag} held an unfinished recording of this run ({len(files)} "
+                       f"file(s), {size} bytes): moved unchanged to {aside}; recording anew")
     try:
-        bag.parent.mkdir(parents=True, exist_ok=True)
-        flags = os.O_WRONLY | os.O_NOFOLLOW | os.O_CLOEXEC | os.O_NONBLOCK
+        make_dir(bag.parent, user_named=True)
         try:
-            fd = os.open(marker, flags | os.O_CREAT | os.O_EXCL, 0o644)
-        except FileExistsError:      # an earlier attempt's marker: only if it is ours
-            fd = os.open(marker, flags)
-            st = os.fstat(fd)
-            if not stat.S_ISREG(st.st_mode) or st.st_uid != os.geteuid() or st.st_nlink != 1:
-                os.close(fd)
-                raise ConfigError(src, "bag.path", f"{marker} exists and is not this user's "
-                                  "marker file; nothing was changed",
-                                  "a bag directory whose parent holds no such file") from None
-            os.ftruncate(fd, 0)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(json.dumps({"run_id": run_id or f"{os.getpid()}-{time.time_ns()}",
-                                 "pid": os.getpid()}) + "\n")
+            st = os.lstat(marker)
+        except FileNotFoundError:
+            st = None
+        if st is not None and (not stat.S_ISREG(st.st_mode) or st.st_uid != os.geteuid()
+                               or st.st_nlink != 1):
+            raise ConfigError(src, "bag.path", f"{marker} exists and is not this user's "
+                              "marker file; nothing was changed",
+                              "a bag directory whose parent holds no such file")
+        write_file(marker, json.dumps({"run_id": run_id or f"{os.getpid()}-{time.time_ns()}",
+                                       "pid": os.getpid()}) + "\n")
     except OSError as exc:
         raise ConfigError(src, "bag.path", f"cannot write into {bag.parent}: "
                           f"{exc.strerror or exc}", "a writable directory for the bag") from None
-    return marker
+    return marker, earlier
 
 
 def _marker_run_id(marker: Path) -> str | None:

@@ -21,6 +21,7 @@ from mcap.records import MessageIndex
 
 from netmrac.bag.schema import message_definition, type_description_hash
 from netmrac.base.errors import ConfigError
+from netmrac.base.files import create_new_file, make_dir, write_file
 
 ROS_DISTRO = "jazzy"
 METADATA_VERSION = 9
@@ -124,7 +125,7 @@ class _WriteThroughFile:
     """
 
     def __init__(self, path: Path):
-        self._file = open(path, "xb", buffering=0)  # noqa: SIM115  (closed in close())
+        self._file = create_new_file(path)      # new, not through a link; closed in close()
 
     def write(self, data: bytes | bytearray | memoryview) -> int:
         view = memoryview(data)
@@ -181,6 +182,10 @@ class BagWriter:
         if compression not in _COMPRESSION:
             raise ConfigError(str(self.bag_dir), "compression", f"is {compression!r}",
                               allowed=", ".join(_COMPRESSION))
+        if self.bag_dir.is_symlink():
+            raise ConfigError(str(self.bag_dir), "", "is a symbolic link; a bag is written into "
+                              "a real directory, never through a link",
+                              allowed="a new bag directory")
         if self.bag_dir.exists() and (not self.bag_dir.is_dir() or any(self.bag_dir.iterdir())):
             raise ConfigError(str(self.bag_dir), "", "already exists and is not an empty directory",
                               allowed="a new bag directory")
@@ -188,7 +193,7 @@ class BagWriter:
         if Path(name).name != name or not name.endswith(".mcap"):
             raise ConfigError(str(self.bag_dir), "storage_name", f"is {name!r}",
                               allowed="a plain file name ending in .mcap")
-        self.bag_dir.mkdir(parents=True, exist_ok=True)
+        make_dir(self.bag_dir)
         self.mcap_path = self.bag_dir / name
         self._file = _WriteThroughFile(self.mcap_path)
         self._mcap = McapWriter(self._file, chunk_size=chunk_size,
@@ -346,9 +351,8 @@ class BagWriter:
             self._mcap.finish()
         finally:
             self._file.close()
-        tmp = self.bag_dir / f"{METADATA_FILE}.tmp"
-        tmp.write_text(_dump_yaml({"rosbag2_bagfile_information": info}) + "\n", encoding="utf-8")
-        tmp.replace(self.bag_dir / METADATA_FILE)
+        write_file(self.bag_dir / METADATA_FILE,
+                   _dump_yaml({"rosbag2_bagfile_information": info}) + "\n")
 
     def __enter__(self) -> BagWriter:
         return self

@@ -53,9 +53,25 @@ def _quote(value: Any, budget: int, depth: int) -> str:
         return f"a {type(value).__name__}"
 
 
+def _escape(ch: str) -> str:
+    return {"\n": "\\n", "\r": "\\r", "\t": "\\t"}.get(ch) or (
+        f"\\x{ord(ch):02x}" if ord(ch) < 0x100 else f"\\u{ord(ch):04x}" if ord(ch) < 0x10000
+        else f"\\U{ord(ch):08x}")
+
+
+def one_line(text: Any) -> str:
+    """``text`` with every character that is not printable on one line escaped (``\\n``,
+    ``\\x1b``, ``\\u202e`` for a bidi override, a lone surrogate); printable text, accents and
+    symbols included, is unchanged (docs/security.md, "User text")."""
+    text = str(text)
+    if text.isprintable():
+        return text
+    return "".join(ch if ch.isprintable() else _escape(ch) for ch in text)
+
+
 def _cut(text: str, limit: int) -> str:
-    """``text`` on one line, cut to ``limit`` characters with ``…``."""
-    text = text.replace("\n", "\\n").replace("\r", "\\r")
+    """``text`` on one line (:func:`one_line`), cut to ``limit`` characters with ``…``."""
+    text = one_line(text)
     return text if len(text) <= limit else text[:limit - 1] + "…"
 
 
@@ -127,12 +143,26 @@ class RunError(NetmracError):
     exit_code = 1
 
 
+def safe_console() -> None:
+    """Make stdout and stderr unable to fail on a character: what the terminal's encoding
+    (``PYTHONIOENCODING=ascii``, a C locale) cannot show is written as a backslash escape
+    (``\\u03b8`` for θ), instead of a UnicodeEncodeError traceback."""
+    for stream in (sys.stdout, sys.stderr):
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None and getattr(stream, "errors", "") == "strict":
+            try:
+                reconfigure(errors="backslashreplace")
+            except (ValueError, OSError):      # a closed or detached stream: leave it
+                pass
+
+
 def run_cli(main: Callable[[], int | None]) -> None:
     """Run a command-line ``main`` and turn a :class:`NetmracError` into one line + exit code."""
+    safe_console()
     try:
         code = main()
     except NetmracError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+        print(f"error: {one_line(exc)}", file=sys.stderr)
         sys.exit(exc.exit_code)
     except BrokenPipeError:          # e.g. `simulate.py --json | head`
         sys.stderr.close()

@@ -1,18 +1,23 @@
 """Opening a file a user named, safely: regular files only, a size cap, one clear line.
 
 Every input file netmrac reads (scenario, graph, ROS params, bags) goes through
-:func:`open_input_file` or :func:`read_input_text`. What a user may name is anything: a FIFO
+:func:`open_input_file` or :func:`read_input_text`; every file netmrac writes goes through
+:func:`write_file` / :func:`write_with` / :func:`open_output` / :func:`create_new_file`, every
+folder it makes through :func:`make_dir` (the writing rule is at the end of this module). What a user may name is anything: a FIFO
 (which would block a plain ``open``), ``/dev/zero`` (endless), a directory, a symlink loop,
 a name with a NUL byte, a file of gigabytes. Each of these ends in one :class:`ConfigError`
 naming the file, never a hang, a traceback or an exhausted memory.
 """
 from __future__ import annotations
 
+import contextlib
 import errno
 import fcntl
 import os
+import secrets
 import stat
-from typing import BinaryIO
+from pathlib import Path
+from typing import BinaryIO, Callable, TextIO
 
 from netmrac.base.errors import ConfigError, quote
 
@@ -198,15 +203,21 @@ def _existing_ancestor(name: str, option: str, allowed: str) -> tuple[str, os.st
                               f"({exc.strerror or type(exc).__name__})", allowed) from None
 
 
-def check_output_dir(path: str | os.PathLike[str], option: str) -> str:
+def check_output_dir(path: str | os.PathLike[str], option: str, *, own: bool = False) -> str:
     """Check, before anything runs, that ``path`` is a directory or can be made one.
 
     It may exist (a directory) or be missing below an existing, writable directory; a file, a
-    device, a path through a file or a NUL byte is one :class:`ConfigError` line naming
-    ``option`` (``"--plot"``). Returns the name; nothing is created.
+    device, a path through a file, an empty name or a NUL byte is one :class:`ConfigError`
+    line naming ``option`` (``"--plot"``). ``own``: a folder netmrac makes inside an output
+    folder (compose's ``params/``), which may not be a symbolic link either (the folder a user
+    names may be one: that is the user's choice). Returns the name; nothing is created.
     """
     allowed = "a directory, or a new one inside an existing directory"
-    name = _output_name(path, option, allowed) if path != "" else "."
+    name = _output_name(path, option, allowed)
+    if own and os.path.islink(name):
+        raise ConfigError(option, "", f"{quote(name, 160)} is a symbolic link; netmrac makes its "
+                          "own folders and never writes through a link", "a real directory, "
+                          "or no file of that name")
     where, st = _existing_ancestor(name, option, allowed)
     if not stat.S_ISDIR(st.st_mode):
         part = "it" if where == os.path.abspath(name) else where
@@ -229,6 +240,10 @@ def check_output_file(path: str | os.PathLike[str], option: str, *,
     allowed = ("a regular file in an existing directory" if not make_parents
                else "a regular file (its folder is created if missing)")
     name = _output_name(path, option, allowed)
+    if os.path.islink(name):
+        raise ConfigError(option, "", f"{quote(name, 160)} is a symbolic link; netmrac replaces "
+                          "the files it writes and never writes through a link",
+                          "the path of the link's target, or a name that is not a link")
     try:
         st = os.stat(name)
     except FileNotFoundError:
@@ -266,5 +281,188 @@ def _output_name(path: str | os.PathLike[str], option: str, allowed: str) -> str
         raise ConfigError(option, "", f"{exc.source}: {exc.problem}", allowed) from None
 
 
-__all__ = ["MAX_TEXT_BYTES", "check_output_dir", "check_output_file", "file_kind",
-           "open_input_file", "read_input_bytes", "read_input_text", "size_text"]
+# -- writing: the one rule for every file netmrac writes -----------------------------------------
+#
+# A file is never opened for writing by its name: it is created under a new temporary name in
+# its folder (O_CREAT | O_EXCL | O_NOFOLLOW: a planted link or file at that name fails the
+# create, nothing is followed), written, and renamed onto its name. Whatever stood there -- a
+# symbolic link planted in an output folder, a hard link to someone's file, an older output --
+# is replaced as a directory entry; its target is never written. A file that is streamed
+# (a log, the bag's MCAP file) is created the same way first; one that is appended to must be
+# a regular file with one link. A folder netmrac makes inside an output folder is a real
+# directory (not a link to one). Names netmrac composes (``<prefix><kind>.png``) are one path
+# component: a name or prefix that leaves the folder is refused. tests/test_architecture.py
+# fails on any direct write elsewhere in the package.
+
+_CREATE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC
+
+
+def output_name(folder: str | os.PathLike[str], name: str, option: str = "name") -> Path:
+    """``folder / name`` where ``name`` is one path component (no ``/``, not ``.`` or ``..``,
+    no NUL, not empty); anything else is one :class:`ConfigError` line naming ``option``
+    (e.g. ``"prefix"``): a name netmrac composes never leaves its folder."""
+    text = name if isinstance(name, str) else str(name)
+    problem = ("is empty" if not text else "holds a NUL byte" if "\0" in text
+               else "holds a path separator '/', which would leave the folder" if os.sep in text
+               or (os.altsep and os.altsep in text)
+               else "names the folder itself or its parent" if text in (".", "..") else None)
+    if problem:
+        raise ConfigError(option, "", f"{quote(text)} {problem}",
+                          "a plain file name (no '/', NUL, '.' or '..')")
+    return Path(folder) / text
+
+
+def make_dir(path: str | os.PathLike[str], *, user_named: bool = False,
+             exist_ok: bool = True) -> Path:
+    """Create the folder ``path`` and its missing parents; return it.
+
+    A folder netmrac makes (``user_named`` False: a run folder, ``logs/``, ``params/``, a bag
+    directory) that already exists must be a real directory: a symbolic link there raises
+    ``OSError(ELOOP)`` and nothing is written through it. The folder a user named
+    (``--plot DIR``, ``--out DIR``) may be a link to a directory, the user's choice.
+    ``exist_ok=False`` raises FileExistsError for an existing one (a new run folder).
+    """
+    name = os.fspath(path)
+    parent = os.path.dirname(os.path.abspath(name))
+    if not os.path.isdir(parent):
+        os.makedirs(parent, exist_ok=True)
+    try:
+        os.mkdir(name)
+        return Path(name)
+    except FileExistsError:
+        if not exist_ok:
+            raise
+    st = os.lstat(name)
+    if stat.S_ISLNK(st.st_mode) and not user_named:
+        raise OSError(errno.ELOOP, "is a symbolic link, which netmrac does not write through",
+                      name)
+    if not os.path.isdir(name):
+        raise NotADirectoryError(errno.ENOTDIR, "exists and is not a directory", name)
+    return Path(name)
+
+
+def _new_temporary(target: str) -> tuple[int, str]:
+    """A descriptor on a new, empty file beside ``target`` (created with O_EXCL|O_NOFOLLOW)."""
+    folder, base = os.path.split(os.path.abspath(target))
+    for _ in range(64):
+        tmp = os.path.join(folder, f".{base[:80]}.{secrets.token_hex(6)}.tmp")
+        try:
+            return os.open(tmp, _CREATE, 0o666), tmp
+        except FileExistsError:
+            continue
+    raise FileExistsError(errno.EEXIST, "no free temporary name", target)
+
+
+def _as_config_error(exc: OSError, name: str, option: str) -> ConfigError:
+    return ConfigError(option, "", f"cannot write {quote(name, 160)}: "
+                       f"{exc.strerror or type(exc).__name__}",
+                       "a writable file in an existing folder")
+
+
+def write_with(path: str | os.PathLike[str], fill: Callable[[BinaryIO], None], *,
+               option: str | None = None) -> Path:
+    """Write a file by ``fill(binary_file)`` under a new temporary name beside ``path``, then
+    rename it onto ``path`` (see the rule above); return ``path``.
+
+    ``option`` (``"-o"``, ``"--plot"``): an ``OSError`` becomes one :class:`ConfigError` line
+    naming it; without, the ``OSError`` is raised (e.g. a full disk during a run, reported by
+    the launcher). The temporary file is removed on any failure.
+    """
+    name = _check_name(path, "output")
+    try:
+        fd, tmp = _new_temporary(name)
+        try:
+            with os.fdopen(fd, "wb") as fh:
+                fill(fh)
+            os.replace(tmp, name)
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            raise
+    except OSError as exc:
+        if option is None:
+            raise
+        raise _as_config_error(exc, name, option) from None
+    return Path(name)
+
+
+def write_file(path: str | os.PathLike[str], data: str | bytes, *,
+               option: str | None = None) -> Path:
+    """Write ``data`` (text as UTF-8, or bytes) to ``path`` by :func:`write_with`."""
+    payload = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    return write_with(path, lambda fh: fh.write(payload), option=option)
+
+
+def create_new_file(path: str | os.PathLike[str]) -> BinaryIO:
+    """A new regular file ``path`` open for writing, unbuffered (O_CREAT|O_EXCL|O_NOFOLLOW:
+    it must not exist, a link there is not followed); for a file that is streamed and must
+    never replace anything (the bag's MCAP file, a stop note)."""
+    fd = os.open(_check_name(path, "output"), _CREATE, 0o666)
+    return os.fdopen(fd, "wb", buffering=0)
+
+
+def move_aside(path: str | os.PathLike[str], word: str = "attempt") -> Path:
+    """Rename ``path`` (a file or a folder) to the first free ``<name>.<word>-<n>`` beside it
+    and return the new path: an earlier recording is kept, byte for byte, never deleted."""
+    name = os.path.abspath(_check_name(path, "output"))
+    for n in range(1, 10_000):
+        aside = f"{name}.{word}-{n}"
+        if os.path.lexists(aside):
+            continue
+        try:
+            os.rename(name, aside)      # a directory onto a non-empty one or a file: an error
+        except (FileExistsError, IsADirectoryError, NotADirectoryError, OSError) as exc:
+            if exc.errno in (errno.EEXIST, errno.ENOTEMPTY, errno.EISDIR, errno.ENOTDIR):
+                continue                # taken meanwhile: the next name
+            raise
+        return Path(aside)
+    raise FileExistsError(errno.EEXIST, f"no free name {name}.{word}-<n>", name)
+
+
+def remove_own_file(path: str | os.PathLike[str]) -> None:
+    """Remove a file netmrac wrote itself that holds no recorded data (the recorder's marker);
+    only a regular file or a link is removed (a missing one is fine), never a directory."""
+    name = _check_name(path, "output")
+    try:
+        mode = os.lstat(name).st_mode
+    except FileNotFoundError:
+        return
+    if stat.S_ISREG(mode) or stat.S_ISLNK(mode):
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(name)
+
+
+def open_output(path: str | os.PathLike[str], *, append: bool = False) -> TextIO:
+    """A text file ``path`` open for writing, line-buffered, for a log.
+
+    New (``append`` False): created beside and renamed into place as by :func:`write_with`,
+    then written. ``append``: an existing file must be a regular file of this user with one
+    link, opened without following a link (a missing one is created).
+    """
+    name = _check_name(path, "output")
+    if not append:
+        fd, tmp = _new_temporary(name)
+        try:
+            os.replace(tmp, name)
+        except BaseException:
+            os.close(fd)
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+            raise
+    else:
+        try:
+            fd = os.open(name, os.O_WRONLY | os.O_APPEND | os.O_NOFOLLOW | os.O_CLOEXEC)
+        except FileNotFoundError:
+            fd = os.open(name, _CREATE | os.O_APPEND, 0o666)
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode) or st.st_nlink != 1 or st.st_uid != os.geteuid():
+            os.close(fd)
+            raise OSError(errno.EPERM, "is not a regular file of this user with one link",
+                          name)
+    return os.fdopen(fd, "a", encoding="utf-8", buffering=1)
+
+
+__all__ = ["MAX_TEXT_BYTES", "check_output_dir", "check_output_file", "create_new_file",
+           "file_kind", "make_dir", "move_aside", "open_input_file", "open_output", "output_name",
+           "read_input_bytes", "read_input_text", "remove_own_file", "size_text", "write_file",
+           "write_with"]

@@ -17,7 +17,8 @@ from typing import Any
 import yaml
 
 from netmrac.base.errors import ConfigError, quote
-from netmrac.base.files import check_output_dir, check_output_file
+from netmrac.base.errors import one_line
+from netmrac.base.files import check_output_dir, check_output_file, make_dir, write_file
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
 from netmrac.model.scenario import Scenario
 from netmrac.model.validate import check_timeout, check_window
@@ -131,8 +132,13 @@ def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
     output = Path(check_output_file(output, "-o", make_parents=True))
     params = output.parent / "params"
     for folder in (params, output.parent / "out"):     # made next to the compose file
-        check_output_dir(folder, "-o")
-    (output.parent / "out").mkdir(parents=True, exist_ok=True)
+        check_output_dir(folder, "-o", own=True)
+    try:
+        make_dir(output.parent, user_named=True)
+        make_dir(output.parent / "out")
+    except OSError as exc:
+        raise ConfigError("-o", "", f"cannot make {output.parent / 'out'}: "
+                          f"{exc.strerror or exc}", "a writable folder") from None
     # absolute paths inside the containers (./params and ./out are mounted below WORKDIR)
     recorder = recorder_parameters(scenario, bag_path=f"{WORKDIR}/out/bag",
                                    scenario_file=f"{WORKDIR}/params/scenario.yaml",
@@ -142,15 +148,16 @@ def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
                                    group=group, processes=processes)
     write_params_files(scenario, params, mode=mode, window=window, timeout=timeout,
                        recorder=recorder, groups=agent_groups(scenario.m, group))
-    (params / "scenario.yaml").write_text(scenario.text_beside("graph.yaml"))
-    (params / "graph.yaml").write_text(scenario.graph_text)
+    write_file(params / "scenario.yaml", scenario.text_beside("graph.yaml"))
+    write_file(params / "graph.yaml", scenario.graph_text)
     write_profile(params / PROFILE_FILENAME, localhost=network == "host")
     doc = compose_document(scenario, network=network, domain_id=domain_id, image=image,
                            group=group, user=user)
-    header = (f"# netmrac: scenario {scenario.name} ({scenario.m} agents, {mode}), "
+    # user text in a comment line is one_line's: a line break cannot start a line of YAML
+    header = (f"# netmrac: scenario {one_line(scenario.name)} ({scenario.m} agents, {mode}), "
               f"network {network}, ROS_DOMAIN_ID {domain_id}.\n"
               f"# Written by netmrac compose; params/ next to this file. Run:\n"
               f"#   docker build -f docker/Dockerfile -t {image} .   (in the repository)\n"
-              f"#   docker compose -f {output.name} up\n")
-    output.write_text(header + yaml.safe_dump(doc, sort_keys=False, width=100))
+              f"#   docker compose -f {one_line(output.name)} up\n")
+    write_file(output, header + yaml.safe_dump(doc, sort_keys=False, width=100))
     return output

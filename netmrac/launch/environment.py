@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Literal
 
 from netmrac.base.errors import ConfigError
+from netmrac.base.files import make_dir
 from netmrac.launch.fastdds import (
     DEFAULT_MAX_PARTICIPANTS,
     DEFAULT_TRANSPORT,
@@ -111,7 +112,7 @@ def child_environment(
         raise ValueError(f"keep names variables that are never removed: {sorted(unknown)}")
 
     log_path = Path(log_dir).absolute()
-    log_path.mkdir(parents=True, exist_ok=True)
+    make_dir(log_path, user_named=True)
     if profile is None:
         profile_path = write_profile(log_path / PROFILE_FILENAME, transport=transport,
                                      max_participants=max_participants,

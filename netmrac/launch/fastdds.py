@@ -17,7 +17,6 @@ Every child of a run loads the same profile through ``FASTRTPS_DEFAULT_PROFILES_
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 from typing import Literal
 from xml.sax.saxutils import escape
@@ -183,14 +182,8 @@ def write_profile(
     target = Path(path).absolute()
     text = profile_xml(transport=transport, max_participants=max_participants,
                        localhost=localhost)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=".fastdds-", suffix=".xml", dir=target.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    from netmrac.base.files import make_dir, write_file     # new file renamed into place
+
+    make_dir(target.parent, user_named=True)
+    write_file(target, text)
     return target

@@ -8,6 +8,8 @@ from pathlib import Path
 
 import yaml
 
+from netmrac.base.files import make_dir, write_file
+
 from netmrac.agent.params import agent_parameters, without_empty_lists
 from netmrac.agent.group_driver import leader_block_readers, topic_readers
 from netmrac.leader.params import leader_parameters
@@ -39,7 +41,7 @@ def write_params_files(scenario, params_dir: Path, *, mode: str, window: int, ti
     stepped group subscribes once to the leader's blocks (netmrac.agent.group_driver).
     """
     groups = groups if groups is not None else [[i] for i in scenario.graph.agent_ids]
-    params_dir.mkdir(parents=True, exist_ok=True)
+    make_dir(params_dir)
     agents = {agent_node(i): without_empty_lists(
         agent_parameters(scenario, i, mode=mode, window=window, timeout=timeout,
                          readers=_readers(scenario, i, groups, mode)))
@@ -47,12 +49,12 @@ def write_params_files(scenario, params_dir: Path, *, mode: str, window: int, ti
     ready = list(agents) + ["recorder"]
     paths = {"agents": params_dir / "agents.yaml", "leader": params_dir / "leader.yaml",
              "recorder": params_dir / "recorder.yaml"}
-    paths["agents"].write_text(_dump(agents))
+    write_file(paths["agents"], _dump(agents))
     block_readers = leader_block_readers(groups, mode, scenario.impairments)
-    paths["leader"].write_text(_dump({"leader": leader_parameters(
+    write_file(paths["leader"], _dump({"leader": leader_parameters(
         scenario, ready, mode=mode, window=window, timeout=timeout,
         agent_readers=block_readers)}))
-    paths["recorder"].write_text(_dump({"recorder": absolute_paths(recorder)}))
+    write_file(paths["recorder"], _dump({"recorder": absolute_paths(recorder)}))
     return paths
 
 

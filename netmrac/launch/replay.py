@@ -502,11 +502,15 @@ def check_replay_options(args) -> None:
     for option, value, low_open in (("--wait-timeout", args.wait_timeout, True),
                                     ("--discovery-time", args.discovery_time, False)):
         check_number(value, option, "", low=0.0, low_open=low_open, high=MAX_TIMEOUT)
+    top = max_domain_id(DEFAULT_MAX_PARTICIPANTS)
     if args.domain_id is not None:
-        top = max_domain_id(DEFAULT_MAX_PARTICIPANTS)
         if not 0 <= args.domain_id <= top:
             raise ConfigError("--domain-id", "", f"is {args.domain_id}", f"an integer in "
                               f"0..{top} (Fast DDS's port formula, as for netmrac launch)")
+    else:                   # the player joins the environment's domain: check it the same way
+        from netmrac.wire.environment import check_ros_environment
+
+        check_ros_environment(max_domain_id=top)
 
 
 def _main(argv: list[str] | None) -> int:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from netmrac.base.errors import ConfigError, RunError
-from netmrac.base.files import check_output_dir
+from netmrac.base.files import check_output_dir, create_new_file, make_dir, write_file
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
 from netmrac.wire.node_tools import (CREATED_LINE, EXIT_GRACE, FINISHED_LINE, MAX_RT_PRIORITY,
@@ -170,7 +170,7 @@ def _make_run_dir(scenario, opts: LaunchOptions) -> Path:
     for copy in range(1, 101):          # runs started in the same second: -2, -3, ...
         run_dir = out / run_folder_name(*names, copy)
         try:
-            run_dir.mkdir(parents=True, exist_ok=False)
+            make_dir(run_dir, exist_ok=False)
             break
         except FileExistsError:
             continue
@@ -195,10 +195,8 @@ into the bag's end record (``netmrac-end.json``)."""
 def _write_stop_note(path: Path, text: str) -> None:
     """Write down why the run stops (first reason wins); never fails the stop itself."""
     try:
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC,
-                     0o644)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text + "\n")
+        with create_new_file(path) as fh:          # first reason wins: O_EXCL, no link
+            fh.write((text + "\n").encode("utf-8"))
     except OSError:                  # e.g. a full disk: the bag then says "stopped" only
         pass
 
@@ -214,10 +212,10 @@ def _launch(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> Lau
 
 
 def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> LaunchResult:
-    (run_dir / "scenario.yaml").write_text(scenario.text_beside("graph.yaml"))
-    (run_dir / "graph.yaml").write_text(scenario.graph_text)
+    write_file(run_dir / "scenario.yaml", scenario.text_beside("graph.yaml"))
+    write_file(run_dir / "graph.yaml", scenario.graph_text)
     bag = run_dir / "bag"
-    (run_dir / "logs").mkdir(exist_ok=True)
+    make_dir(run_dir / "logs")
     stop_note = run_dir / "logs" / STOP_NOTE
     laplacian = scenario.error_form == "laplacian"
     info = {"scenario": scenario.name, "graph": scenario.graph.name, "mode": opts.mode,
@@ -304,9 +302,9 @@ ENV_RECORDED = ("ROS_", "RMW_", "FASTRTPS_", "FASTDDS_", "NETMRAC_", "RCUTILS_",
 
 def _write_environment(path: Path, env: dict) -> None:
     """Record the ROS/DDS part of the node environment of the run (not the user's whole env)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    make_dir(path.parent)
     chosen = {k: v for k, v in sorted(env.items()) if k.startswith(ENV_RECORDED)}
-    path.write_text(json.dumps(chosen, indent=2) + "\n")
+    write_file(path, json.dumps(chosen, indent=2) + "\n")
 
 
 def _report_failure_round(result: LaunchResult, scenario, last: dict[str, int] | None) -> None:

@@ -42,6 +42,7 @@ from pathlib import Path
 from typing import IO, TextIO
 
 from netmrac.base.errors import RunError
+from netmrac.base.files import make_dir, open_output
 from netmrac.wire.node_tools import LAUNCHER_PID_VARIABLE
 
 DEFAULT_READY_TIMEOUT = 20.0
@@ -307,9 +308,9 @@ class Supervisor:
         log: IO[str] | None = None
         log_path: Path | None = None
         if self.log_dir is not None:
-            self.log_dir.mkdir(parents=True, exist_ok=True)
+            make_dir(self.log_dir, user_named=True)
             log_path = self.log_dir / f"{spec.name}.log"
-            log = open(log_path, "w" if attempt == 1 else "a", encoding="utf-8", buffering=1)
+            log = open_output(log_path, append=attempt > 1)   # never through a planted link
         try:
             env = dict(spec.env if spec.env is not None else os.environ)
             env["NETMRAC_ATTEMPT"] = str(attempt)   # which start attempt (logs, test hooks)

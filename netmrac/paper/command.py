@@ -35,7 +35,7 @@ import numpy as np
 
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, run_cli
-from netmrac.base.files import path_exists
+from netmrac.base.files import make_dir, path_exists, write_file
 from netmrac.paper import cells as C
 from netmrac.paper import defects, figures, search, sweep, tables, verdicts
 
@@ -98,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
                           "tests/netmrac_launch/test_impaired_sync.py)",
                           "--ros with --table t3 | t2 | all")
     try:
-        out.mkdir(parents=True, exist_ok=True)
+        make_dir(out, user_named=True)
     except OSError as exc:
         raise ConfigError("--out", "", f"cannot create {out} ({exc.strerror})",
                           "a directory (created)") from None
@@ -165,8 +165,8 @@ class Output:
     def write(self, name: str, data: dict, markdown: list[str]) -> None:
         """Write ``<name>.json`` and ``<name>.md``."""
         base = self.directory / name
-        (self.directory / f"{name}.json").write_text(json.dumps(data, indent=1, default=_json))
-        (self.directory / f"{name}.md").write_text("\n".join(markdown) + "\n")
+        write_file(self.directory / f"{name}.json", json.dumps(data, indent=1, default=_json))
+        write_file(self.directory / f"{name}.md", "\n".join(markdown) + "\n")
         self.note(f"wrote {base}.json, {base}.md")
 
     def figure(self, fig: Figure, name: str) -> Path:
@@ -438,7 +438,7 @@ def run_defects(output: Output) -> int:
     for line in defects.defect_evidence():
         print(f"- {line}")
         markdown.append(f"- {line}")
-    (output.directory / "defects.md").write_text("\n".join(markdown) + "\n")
+    write_file(output.directory / "defects.md", "\n".join(markdown) + "\n")
     output.note(f"wrote {output.directory / 'defects.md'}")
     return 0
 

@@ -18,6 +18,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
+from netmrac.base.files import write_with
+
 from netmrac.paper.cells import (GAIN_SYMBOLS, NORM_NAMES, SETTLED_TAIL, SIGNALS,
                                  TOPOLOGY_NAMES, TUNER_SYMBOLS, CellResult)
 from netmrac.paper.search import SEARCH_SCORE, SEARCH_SEED
@@ -29,7 +31,7 @@ from netmrac.sim.trajectory import Trajectory
 
 def save_figure(fig: Figure, path: Path) -> Path:
     """Write ``fig`` as a PNG (110 dpi) to ``path``, close it and return ``path``."""
-    fig.savefig(path, dpi=110)
+    write_with(path, lambda fh: fig.savefig(fh, format="png", dpi=110))
     plt.close(fig)
     return path
 

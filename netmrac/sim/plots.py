@@ -22,6 +22,8 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from netmrac.base.errors import one_line
+from netmrac.base.files import make_dir, output_name, write_with
 from netmrac.sim.norms import trajectory_norms
 
 KINDS = ("outputs", "errors", "inputs", "gains", "norms")
@@ -110,11 +112,17 @@ def window_text(traj) -> str:
     return f"t = {t0:.4g}–{t1:.4g} s" if t0 > 1e-9 or cut_end else ""
 
 
+def plain_text(text) -> str:
+    """User text (a name, a label, a bag's run info) as matplotlib shows it literally: on one
+    line (:func:`netmrac.base.errors.one_line`), ``$`` not starting mathtext."""
+    return one_line(text).replace("$", r"\$")
+
+
 def describe_run(traj) -> str:
     """Title text of a run: scenario, graph, m, mode and, for a cut, the time window."""
     meta = traj.meta
-    what = f"{meta.get('scenario', '')} on {meta.get('graph', '')} (m = {traj.m}" + (
-        f", {meta['mode']})" if meta.get("mode") else ")")
+    what = f"{plain_text(meta.get('scenario', ''))} on {plain_text(meta.get('graph', ''))} " \
+        f"(m = {traj.m}" + (f", {plain_text(meta['mode'])})" if meta.get("mode") else ")")
     span = window_text(traj)
     return f"{what}, {span}" if span else what
 
@@ -176,8 +184,9 @@ def plot_trajectory(traj, out_dir: str | Path, prefix: str = "", *,
         One PNG per kind of :data:`KINDS`, in that order.
     """
     out = Path(out_dir)
-    return [_save(fig, out / f"{prefix}{kind}.png") for kind, fig in
-            trajectory_figures(traj, theta_star=theta_star, pyplot=False).items()]
+    paths = [output_name(out, f"{prefix}{kind}.png", "prefix") for kind in KINDS]
+    return [_save(fig, path) for path, fig in
+            zip(paths, trajectory_figures(traj, theta_star=theta_star, pyplot=False).values())]
 
 
 def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool = True):
@@ -225,13 +234,14 @@ def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool 
         norms = trajectory_norms(traj)
         span = f", {window_text(traj)}" if len(spans) > 1 and window_text(traj) else ""
         handles.append(Line2D([], [], **{**style, "lw": 1.8}))
-        names.append(f"{label}\n{traj.meta.get('graph', '')}, m = {traj.m}{span}\n"
+        names.append(f"{plain_text(label)}\n{plain_text(traj.meta.get('graph', ''))}, "
+                     f"m = {traj.m}{span}\n"
                      f"L2: e {norms['network']['l2']:.4g}, "
                      f"y−y$_\\ell$ {norms['tracking']['network']['l2']:.4g}")
     for a in ax:
         a.set_yscale("log")
     (span,) = spans if len(spans) == 1 else ("",)
-    scenarios = {str(traj.meta.get("scenario", "")) for traj in trajectories}
+    scenarios = {plain_text(traj.meta.get("scenario", "")) for traj in trajectories}
     title = f"Network errors of {len(trajectories)} runs" + (
         f" of {scenarios.pop()}" if len(scenarios) == 1 and "" not in scenarios else "")
     _label(ax, [r"network $\|e(t)\|$ [a.u.]",
@@ -244,13 +254,17 @@ def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool 
 def write_overlay(trajectories: Sequence, labels: Sequence[str], out_dir: str | Path,
                   name: str = OVERLAY) -> Path:
     """Write :func:`plot_overlay` to ``<out_dir>/<name>.png`` (no display, pyplot untouched)."""
-    return _save(plot_overlay(trajectories, labels, pyplot=False), Path(out_dir) / f"{name}.png")
+    path = output_name(out_dir, f"{name}.png", "name")
+    return _save(plot_overlay(trajectories, labels, pyplot=False), path)
 
 
 def _save(fig, path: Path) -> Path:
-    """Write ``fig`` as a PNG (its folder created if missing); the legend stays in the file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI, **({} if _outside_legend() else {"bbox_inches": "tight"}))
+    """Write ``fig`` as a PNG (its folder created if missing); the legend stays in the file.
+    Written by :func:`netmrac.base.files.write_with`: a link planted at ``path`` is replaced,
+    never written through."""
+    make_dir(path.parent, user_named=True)
+    options = {} if _outside_legend() else {"bbox_inches": "tight"}
+    write_with(path, lambda fh: fig.savefig(fh, format="png", dpi=DPI, **options))
     return path
 
 

@@ -491,10 +491,15 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         RCLError = RuntimeError
     code = 0
     nodes: list = []
+    from netmrac.base.errors import one_line, safe_console
+    from netmrac.wire.environment import check_ros_environment
+
+    safe_console()
     try:
         check_ros_args(args)
+        check_ros_environment()
     except NetmracError as exc:
-        print(f"error: {exc}", file=sys.stderr, flush=True)
+        print(f"error: {one_line(exc)}", file=sys.stderr, flush=True)
         sys.exit(exc.exit_code)
     rclpy.init(args=_quiet_console_logs(args))
     try:

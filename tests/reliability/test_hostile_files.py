@@ -193,30 +193,42 @@ def test_recorder_claims_only_new_empty_or_its_own_directory(tmp_path):
     from netmrac.bag.recorder import _claim_bag_dir, _marker_run_id
 
     new = tmp_path / "new" / "bag"
-    marker = _claim_bag_dir(new, "run-1")
-    assert _marker_run_id(marker) == "run-1" and marker.parent == new.parent
+    marker, earlier = _claim_bag_dir(new, "run-1")
+    assert _marker_run_id(marker) == "run-1" and marker.parent == new.parent and not earlier
     empty = tmp_path / "empty"
     empty.mkdir()
     _claim_bag_dir(empty, "run-1")
-    # this run's own interrupted attempt: replaced
+    # this run's own unfinished attempt: moved aside whole, byte for byte, and said so
     own = tmp_path / "own" / "bag"
     _claim_bag_dir(own, "run-2")
     own.mkdir()
     (own / "bag_0.mcap").write_bytes(b"first attempt")
+    (own / "notes.txt").write_bytes(b"anything else in it stays too")
+    _, earlier = _claim_bag_dir(own, "run-2")
+    aside = tmp_path / "own" / "bag.attempt-1"
+    assert (aside / "bag_0.mcap").read_bytes() == b"first attempt"
+    assert (aside / "notes.txt").read_bytes() == b"anything else in it stays too"
+    assert not own.exists() and str(aside) in earlier and "2 file(s), 42 bytes" in earlier
+    own.mkdir()                     # a second restart: the next free name
+    (own / "bag_0.mcap").write_bytes(b"second attempt")
     _claim_bag_dir(own, "run-2")
-    assert not (own / "bag_0.mcap").exists()
-    # the same files under another run's marker, or no marker: refused, nothing deleted
-    (own / "bag_0.mcap").write_bytes(b"first attempt")
-    with pytest.raises(ConfigError, match="nothing was deleted"):
+    assert (tmp_path / "own" / "bag.attempt-2" / "bag_0.mcap").read_bytes() == b"second attempt"
+    assert (aside / "bag_0.mcap").read_bytes() == b"first attempt"
+    # the same files under another run's marker, or no marker: refused, nothing changed
+    own.mkdir()
+    (own / "bag_0.mcap").write_bytes(b"third attempt")
+    with pytest.raises(ConfigError, match="nothing was deleted or changed"):
         _claim_bag_dir(own, "run-3")
     theirs = tmp_path / "theirs"
     theirs.mkdir()
     (theirs / "survey_0.mcap").write_bytes(b"their data")
     for run_id in ("", "run-1"):
-        with pytest.raises(ConfigError, match="that this run did not write"):
+        with pytest.raises(ConfigError, match="not an unfinished recording of this run"):
             _claim_bag_dir(theirs, run_id)
     assert (theirs / "survey_0.mcap").read_bytes() == b"their data"
-    assert (own / "bag_0.mcap").read_bytes() == b"first attempt"
+    assert (own / "bag_0.mcap").read_bytes() == b"third attempt"
+    assert sorted(p.name for p in theirs.parent.iterdir() if not p.name.startswith(".")) \
+        == ["empty", "new", "own", "theirs"]
 
 
 def test_recorder_marker_that_is_a_symlink_is_not_followed(tmp_path):
@@ -225,7 +237,7 @@ def test_recorder_marker_that_is_a_symlink_is_not_followed(tmp_path):
     target = tmp_path / "precious"
     target.write_text("keep\n")
     (tmp_path / ".bag.netmrac-recording").symlink_to(target)
-    with pytest.raises(ConfigError, match="cannot write"):
+    with pytest.raises(ConfigError, match="is not this user's marker file"):
         _claim_bag_dir(tmp_path / "bag", "run-1")
     assert target.read_text() == "keep\n"
     link = tmp_path / "linked_bag"
