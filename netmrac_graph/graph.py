@@ -32,6 +32,7 @@ import yaml
 
 from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import write_file
+from netmrac.base.text import check_free_text, check_name
 from netmrac.base.yamlfile import Fields, read_yaml
 
 LEADER = "leader"
@@ -185,8 +186,11 @@ def check_agent_count(m: Any, source: str, field: str) -> int:
 
 
 def _check_text(source: str, name: str, value: Any, required: bool) -> None:
-    if not isinstance(value, str) or (required and not value.strip()):
-        raise ConfigError(source, name, f"is {value!r}", "non-empty text" if required else "text")
+    """A graph's name: one line of printable text; its description: free text."""
+    if required:
+        check_name(value, source, name)
+    else:
+        check_free_text(value, source, name)
 
 
 def _is_id(value: Any, m: int) -> bool:

@@ -93,8 +93,10 @@ def analyse_bag(path: str | os.PathLike[str], t0: float | None = None,
         if not issubclass(w.category, READ_WARNINGS):
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     full = run.trajectory
-    traj = window(full, t0, t1)
-    if not len(traj.t):
+    inside = bool(len(full.t)) and (t0 is None or t0 <= full.t[-1] + 1e-12) and (
+        t1 is None or t1 >= full.t[0] - 1e-12)
+    traj = window(full, t0, t1) if inside else None      # Trajectory.window checks the bounds
+    if traj is None or not len(traj.t):
         span = f"[{_num(t0, '-inf')}, {_num(t1, 'inf')}] s"
         raise ConfigError(str(path), "", f"has no samples in the window {span} (it covers "
                           f"{full.t[0]:.6g}..{full.t[-1]:.6g} s)",

@@ -578,6 +578,9 @@ def open_bag(path: str | os.PathLike[str] | Bag, *, require_netmrac: bool = True
     """
     if isinstance(path, Bag):
         return path
+    if not isinstance(path, (str, os.PathLike)) or "\0" in os.fspath(path):
+        raise ConfigError(quote(path), "", "is not the path of a bag (a str or Path, no NUL)",
+                          "a bag directory or its .mcap file")
     source = Path(path)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

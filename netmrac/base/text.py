@@ -45,7 +45,7 @@ def check_name(value: Any, source: str, field: str, *, required: bool = True) ->
     ``required``); else one :class:`ConfigError` line naming the character."""
     allowed = "one line of printable text" + (", not empty" if required else "")
     if not isinstance(value, str):
-        raise ConfigError(source, field, f"is {quote(value)}, not text", allowed)
+        raise ConfigError(source, field, f"must be text, got {quote(value)}", allowed)
     if required and not value.strip():
         raise ConfigError(source, field, f"is {quote(value)}", allowed)
     bad = unprintable(value)
@@ -59,11 +59,31 @@ def check_free_text(value: Any, source: str, field: str) -> str:
     and tabs allowed; else one :class:`ConfigError` line."""
     allowed = "text (a string; line breaks allowed, no control or format characters)"
     if not isinstance(value, str):
-        raise ConfigError(source, field, f"is {quote(value)}, not text", allowed)
+        raise ConfigError(source, field, f"must be text, got {quote(value)}", allowed)
     bad = unprintable(value, lines=True)
     if bad is not None:
         raise ConfigError(source, field, f"holds {bad}", allowed)
     return value
 
 
-__all__ = ["check_free_text", "check_name", "one_line", "unprintable"]
+__all__ = ["check_free_text", "check_name", "json_text", "one_line", "unprintable"]
+
+
+def json_text(data: Any, **options: Any) -> str:
+    """``json.dumps`` that always gives JSON: a NaN or infinite float (a theta* that is not
+    known) is written as ``null``, never as the bare ``NaN`` that JSON parsers refuse."""
+    import json
+    import math
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, float):
+            return value if math.isfinite(value) else None
+        if isinstance(value, dict):
+            return {k: plain(v) for k, v in value.items()}
+        if isinstance(value, (list, tuple)):
+            return [plain(v) for v in value]
+        if hasattr(value, "item") and hasattr(value, "dtype"):      # numpy scalar
+            return plain(value.item())
+        return value
+
+    return json.dumps(plain(data), allow_nan=False, **options)

@@ -12,11 +12,10 @@ ends with one line and exit code 2.
 from __future__ import annotations
 
 import argparse
-import json
 
 from netmrac.base.errors import ConfigError
 from netmrac.cli.main import LOG
-from netmrac.cli.options import output_dir
+from netmrac.cli.options import output_dir, time_arg
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -29,9 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     form.add_argument("--md", action="store_true", help="print Markdown tables")
     parser.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR (several "
                         "bags: also overlay.png comparing them)")
-    parser.add_argument("--from", dest="t0", type=float, metavar="T0",
+    parser.add_argument("--from", dest="t0", type=time_arg("--from"), metavar="T0",
                         help="analyse from simulated time T0 s on")
-    parser.add_argument("--to", dest="t1", type=float, metavar="T1",
+    parser.add_argument("--to", dest="t1", type=time_arg("--to"), metavar="T1",
                         help="analyse up to simulated time T1 s")
     parser.add_argument("--scenario", metavar="FILE",
                         help="the scenario the run ran (with its graph), for bags without "
@@ -65,7 +64,9 @@ def run(args: argparse.Namespace) -> int:
 
     if args.json:
         reports = [a.report for a in analyses]
-        print(json.dumps(reports[0] if len(reports) == 1 else reports, indent=2))
+        from netmrac.base.text import json_text      # strict JSON: NaN is null
+
+        print(json_text(reports[0] if len(reports) == 1 else reports, indent=2))
     elif len(analyses) > 1:
         table = comparison_rows(analyses, wide=args.wide or fmt == "csv")
         print(render(table if args.wide or fmt != "text" else fit_labels(table), fmt))

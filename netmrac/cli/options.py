@@ -26,6 +26,16 @@ def duration_arg(text: str) -> float:
     return check_number(_number("--duration", text), "--duration", "", low=0.0, low_open=True)
 
 
+def time_arg(option: str):
+    """An argparse type for a time in s (``--from``, ``--to``): a finite number."""
+    def parse(text: str) -> float:
+        from netmrac.base.yamlfile import check_number
+
+        return check_number(_number(option, text), option, "")
+
+    return parse
+
+
 def window_arg(text: str) -> int:
     """``--window``: an integer in 1..MAX_WINDOW."""
     from netmrac.model.validate import check_window

@@ -6,7 +6,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import time
 
 from netmrac.cli.main import LOG
@@ -40,7 +39,9 @@ def run(args: argparse.Namespace) -> int:
     LOG.debug(f"simulated {len(traj.t)} samples in {time.perf_counter() - t0:.2f} s wall")
     report = norms_report(traj)
     if args.json:
-        print(json.dumps(report, indent=2))
+        from netmrac.base.text import json_text      # strict JSON: NaN is null
+
+        print(json_text(report, indent=2))
     else:
         print(describe(traj.meta))
         print(norms_table(report))

@@ -27,6 +27,7 @@ from netmrac.launch.environment import MAX_DOMAIN_ID, child_environment
 from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
 from netmrac.launch.params_files import write_params_files
 from netmrac.launch.supervisor import ChildSpec, Supervisor, cleanup_shm, install_signal_handlers, snapshot_shm
+from netmrac.launch.supervisor import failure_line
 
 READY_TIMEOUT = 60.0     # s for a node process to be matched (then one retry)
 MAX_PROCESSES = 30       # Fast DDS localhost discovery reaches ~32 participants per domain
@@ -456,10 +457,7 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
         failed = sup.failed()
         if failed:
             name, code = failed[0]
-            lines = [ln for ln in sup.output(name) if ln.strip()]
-            last = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")][-1:] \
-                or lines[-1:] or ["(no output)"]
-            print(f"error: {name} failed (exit code {code}): {last[0]}", file=sys.stderr,
+            print(f"error: {failure_line(name, code, sup.output(name))}", file=sys.stderr,
                   flush=True)
             return 1, failed
         running = sup.running()

@@ -105,6 +105,25 @@ class ChildSpec:
     done_line: str | None = None
 
 
+def failure_line(name: str, code: int, lines: Sequence[str]) -> str:
+    """``<name> failed (exit code N): <why>``: the child's own ``error:`` line; for a child
+    killed by a signal that printed none, the signal, and its last output only as such (the
+    last line of a killed node is no reason)."""
+    lines = [ln for ln in lines if ln.strip()]
+    errors = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")]
+    if errors:
+        return f"{name} failed (exit code {code}): {errors[-1]}"
+    last = f"; its last output was: {lines[-1]}" if lines else "; it printed nothing"
+    if code < 0:
+        try:
+            signame = signal.Signals(-code).name
+        except ValueError:
+            signame = f"signal {-code}"
+        return (f"{name} failed (exit code {code}): killed by {signame}, not stopped by the "
+                f"launcher (the node printed no error){last}")
+    return f"{name} failed (exit code {code}) without an error line{last}"
+
+
 class _Child:
     """One attempt at running a :class:`ChildSpec` (internal bookkeeping)."""
 
@@ -240,16 +259,23 @@ class Supervisor:
                 break
             pending.append(self._spawn(spec, 1))
 
+        ready: list[_Child] = []
         while pending:
             if self._stop_requested:
                 raise RunError("start of the run interrupted by a stop request "
                                f"(not ready: {', '.join(c.name for c in pending)})")
+            # a child that was ready and failed meanwhile is why the others wait: say so now
+            for child in ready:
+                code = child.proc.poll()
+                if code not in (None, 0) and not child.stop_requested:
+                    raise RunError(failure_line(child.name, code, list(child.lines)))
             retry: list[_Child] = []
             with self._cond:
                 now = time.monotonic()
                 for child in list(pending):
                     if child.ready:
                         pending.remove(child)
+                        ready.append(child)
                     elif child.eof and child.exited() or now >= self._deadline(child, pending):
                         pending.remove(child)
                         retry.append(child)

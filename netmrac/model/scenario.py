@@ -34,8 +34,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from netmrac.base.errors import ConfigError
+from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import path_exists
+from netmrac.base.text import check_free_text, check_name
 from netmrac.model.defaults import ERROR_FORMS, FILTER_INPUTS, NORM_SCOPES
 from netmrac.model.impairments import Impairments, LinkImpairment, Silence, link_name
 from netmrac.model.matching import theta_star
@@ -229,7 +230,7 @@ class Scenario:
             if key not in TOP_KEYS or key == "graph":
                 raise ConfigError(self.source, key, "is not a scenario section",
                                   ", ".join(k for k in TOP_KEYS if k != "graph"))
-            value = _plain(value)
+            value = _plain(value, key)
             if value is None:
                 data.pop(key, None)
             elif isinstance(value, dict) and isinstance(data.get(key), dict):
@@ -239,7 +240,7 @@ class Scenario:
         if duration is not None:
             timing = data.get("timing")
             data["timing"] = {**(timing if isinstance(timing, dict) else {}),
-                              "duration": _plain(duration)}
+                              "duration": _plain(duration, "duration")}
         g, graph_text = self.graph, self.graph_text
         if isinstance(graph, Graph):
             g, graph_text = graph, dump_graph_yaml(graph)
@@ -303,15 +304,56 @@ class Scenario:
         return base.with_(**sections)
 
 
-def _plain(value: Any) -> Any:
-    """``value`` as YAML would hold it: tuples and arrays as lists, numpy scalars as numbers."""
-    if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        return value.item()
+def require_scenario(value: Any, where: str, field: str = "scenario") -> "Scenario":
+    """``value`` if it is a :class:`Scenario`; else one ConfigError line saying how to make one
+    (the Python API is an edge like the command line: never an AttributeError from inside)."""
+    if not isinstance(value, Scenario):
+        hint = f"; load it first: load_scenario({quote(value)})" if isinstance(value, str) else ""
+        raise ConfigError(where, field, f"is {quote(value)}, a {type(value).__name__}{hint}",
+                          "a Scenario (netmrac.load_scenario(...), Scenario.with_(...))")
     return value
+
+
+def _plain(value: Any, field: str, depth: int = 0) -> Any:
+    """``value`` as a scenario file would hold it, or one ConfigError line naming ``field``.
+
+    Mappings (text or integer keys), lists, tuples and arrays, text, booleans, None and real
+    numbers (numpy scalars, ``Decimal``, ``Fraction`` as floats; integers stay integers) are
+    what YAML holds; anything else (a complex number, a callable, a set, bytes) is refused, and
+    so is nesting deeper than a file may (a recursive or 5000-deep dict), before any recursion
+    limit is reached. The values are then checked like a file's by :func:`build_scenario`.
+    """
+    from decimal import Decimal
+    from numbers import Integral, Real
+
+    from netmrac.base.yamlfile import MAX_NESTING
+
+    where = "Scenario.with_"
+    if depth > MAX_NESTING:
+        raise ConfigError(where, field, f"nests deeper than {MAX_NESTING} levels (a recursive "
+                          "or runaway structure)", f"values nested at most {MAX_NESTING} levels")
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, Integral) and not isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (Real, Decimal)) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            if isinstance(k, np.generic):
+                k = k.item()
+            if isinstance(k, bool) or not isinstance(k, (str, int)):
+                raise ConfigError(where, field, f"has the key {quote(k)}",
+                                  "text or integer keys, as in a scenario file")
+            out[k] = _plain(v, f"{field}.{k}", depth + 1)
+        return out
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_plain(v, f"{field}[{n}]", depth + 1) for n, v in enumerate(value)]
+    raise ConfigError(where, field, f"is {quote(value)}, a {type(value).__name__}",
+                      "what a scenario file holds: numbers, text, true/false, lists, mappings")
 
 
 def _reference_section(ref: Reference) -> dict[str, Any]:
@@ -384,7 +426,9 @@ def build_scenario(data: Any, text: str, source: str, g: Graph, graph_text: str,
                    duration: float | None = None) -> Scenario:
     """Validate the parsed scenario mapping ``data`` against graph ``g``."""
     top = Fields(data, source, "", TOP_KEYS)
-    name = top.text("name")
+    name = check_name(top.raw("name"), source, "name")
+    if top.has("description"):
+        check_free_text(top.raw("description"), source, "description")
     leader = _transfer_function(top.sub("leader", ("num", "den")), leader=True)
     reference = _reference(top.sub("reference", ("kind", "amplitude", "offset", "start",
                                                  "period", "frequency_hz", "phase",

@@ -2,12 +2,16 @@
 
 A command or :func:`netmrac.load_scenario` accepts either a path or the name of a shipped
 file: ``paper_m1`` is ``netmrac/data/scenarios/paper_m1.yaml``, ``star_5`` is
-``netmrac/data/graphs/star_5.yaml``. A path that exists always wins over a name.
+``netmrac/data/graphs/star_5.yaml``. A path that exists always wins over a name, and what is
+written as a path (``./default``, ``dir/x``, ``x.yaml``) is only ever a path: a missing file
+is an error, never the shipped file of the same name.
 """
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
+from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import path_exists
 
 DATA_DIR = Path(__file__).resolve().parents[1] / "data"
@@ -48,9 +52,19 @@ def shipped_graphs() -> list[str]:
 
 
 def _resolve(name_or_path: str | Path, directory: Path) -> Path:
-    path = Path(name_or_path)
+    what = directory.name[:-1]              # "scenario" or "graph"
+    if not isinstance(name_or_path, (str, os.PathLike)):
+        raise ConfigError(f"{what} path", "", f"is {quote(name_or_path)}",
+                          f"a {what} file path or the name of a shipped {what} "
+                          f"(shipped_{what}s())")
+    text = os.fspath(name_or_path)
+    path = Path(text)
+    written_as_path = isinstance(name_or_path, os.PathLike) or "/" in text or \
+        text.startswith(".") or text.startswith("~")
     if path_exists(path) or path.suffix or len(path.parts) > 1:
         return path
+    if written_as_path:         # "./default" is missing: its message names it as a path
+        return Path(os.path.abspath(os.path.expanduser(text)))
     candidate = directory / f"{path.name}.yaml"
     return candidate if path_exists(candidate, file=True) else path
 

@@ -70,8 +70,21 @@ def simulate_batch(scenarios: Sequence, *, errors: str = "raise",
     -------
     list of Trajectory (or ``summarise(trajectory)``) or RunError
     """
+    from netmrac.base.errors import ConfigError, quote
+    from netmrac.model.scenario import require_scenario
+
     if errors not in ("raise", "return"):
-        raise ValueError(f"errors must be 'raise' or 'return', not {errors!r}")
+        raise ConfigError("simulate_batch", "errors", f"is {quote(errors)}", "'raise' | 'return'")
+    for name, value in (("summarise", summarise), ("progress", progress)):
+        if value is not None and not callable(value):
+            raise ConfigError("simulate_batch", name, f"is {quote(value)}, not callable",
+                              "a function, or None")
+    if isinstance(scenarios, (str, bytes)) or not hasattr(scenarios, "__iter__"):
+        raise ConfigError("simulate_batch", "scenarios", f"is {quote(scenarios)}",
+                          "a list of Scenario")
+    scenarios = list(scenarios)
+    for index, s in enumerate(scenarios):
+        require_scenario(s, "simulate_batch", f"scenarios[{index}]")
     groups: dict[tuple, list[int]] = {}
     for index, s in enumerate(scenarios):
         groups.setdefault(group_key(s), []).append(index)

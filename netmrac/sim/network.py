@@ -45,7 +45,9 @@ def leader_outputs(scenario) -> tuple[np.ndarray, np.ndarray]:
 
 def simulate(scenario) -> Trajectory:
     """Simulate ``scenario`` in process; raise RunError naming agent and time on divergence."""
-    tm = scenario.timing
+    from netmrac.model.scenario import require_scenario
+
+    tm = require_scenario(scenario, "simulate").timing
     fs = FollowerSet([follower_params(a) for a in scenario.agents], controller_params(scenario))
     W = scenario.graph.adjacency
     a_l = scenario.graph.leader_weights

@@ -104,7 +104,14 @@ class Trajectory:
         -------
         Trajectory
             A new trajectory; ``meta`` is copied, ``extra`` signals are cut too.
+
+        Raises
+        ------
+        ConfigError
+            A bound that is not a finite number, t1 before t0, or a window that holds no
+            sample (its norms would read as perfect tracking).
         """
+        _check_window(self.t, t0, t1)
         keep = np.ones(self.t.shape, bool)
         if t0 is not None:
             keep &= self.t >= t0 - 1e-12
@@ -164,7 +171,8 @@ class Trajectory:
         """
         from netmrac.sim.plots import trajectory_figures
 
-        star = self.theta_star if theta_star is None else theta_star
+        star = self.theta_star if theta_star is None else _check_theta_star(self, theta_star)
+        _check_plottable(self)
         return trajectory_figures(self, which, theta_star=star)
 
     def save_plots(self, directory: str | Path, prefix: str = "", *,
@@ -196,7 +204,8 @@ class Trajectory:
         """
         from netmrac.sim.plots import plot_trajectory
 
-        star = self.theta_star if theta_star is None else theta_star
+        star = self.theta_star if theta_star is None else _check_theta_star(self, theta_star)
+        _check_plottable(self)
         return plot_trajectory(self, directory, prefix, theta_star=star)
 
 
@@ -205,3 +214,60 @@ def _cut(value, keep):
     if isinstance(value, dict):
         return {k: _cut(v, keep) for k, v in value.items()}
     return value[keep]
+
+
+# -- the API's edge: one ConfigError line for an argument that cannot mean anything -----------
+
+def _check_window(t: np.ndarray, t0, t1) -> None:
+    """Bounds of :meth:`Trajectory.window`: None or finite numbers, t0 <= t1, some sample."""
+    from numbers import Real
+
+    from netmrac.base.errors import ConfigError, quote
+
+    where, allowed = "Trajectory.window", "a finite time in s, or None (an open end)"
+    for name, value in (("t0", t0), ("t1", t1)):
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, Real):
+            raise ConfigError(where, name, f"is {quote(value)}", allowed)
+        if not np.isfinite(float(value)):
+            raise ConfigError(where, name, f"is {float(value)}", allowed)
+    if t0 is not None and t1 is not None and t1 < t0:
+        raise ConfigError(where, "t1", f"is {float(t1):g} s, before t0 = {float(t0):g} s",
+                          "t1 >= t0")
+    lo = -np.inf if t0 is None else float(t0) - 1e-12
+    hi = np.inf if t1 is None else float(t1) + 1e-12
+    if len(t) and not ((t >= lo) & (t <= hi)).any():
+        raise ConfigError(where, "", f"[{_bound(t0, '-inf')}, {_bound(t1, 'inf')}] s holds no "
+                          f"sample: the run covers {t[0]:.6g}..{t[-1]:.6g} s",
+                          "a window that overlaps the run")
+
+
+def _bound(value, open_end: str) -> str:
+    return open_end if value is None else f"{float(value):g}"
+
+
+def _check_plottable(traj: Trajectory) -> None:
+    from netmrac.base.errors import ConfigError
+
+    if not len(traj.t):
+        raise ConfigError("Trajectory.plot", "", "the trajectory holds no sample",
+                          "a trajectory with at least one sample (a window inside the run)")
+
+
+def _check_theta_star(traj: Trajectory, theta_star) -> np.ndarray:
+    """``theta_star`` as an (m, p) float array (NaN: not drawn), or one ConfigError line."""
+    from netmrac.base.errors import ConfigError, quote
+
+    shape = traj.theta.shape[1:]
+    allowed = f"numbers of shape (m, p) = {tuple(int(n) for n in shape)}; NaN is not drawn"
+    try:
+        star = np.array(theta_star, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError("Trajectory.plot", "theta_star", f"is {quote(theta_star)}",
+                          allowed) from None
+    if star.shape != shape:
+        raise ConfigError("Trajectory.plot", "theta_star", f"has shape {star.shape}", allowed)
+    if np.isinf(star).any():
+        raise ConfigError("Trajectory.plot", "theta_star", "holds inf", allowed)
+    return star

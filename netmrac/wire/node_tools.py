@@ -290,10 +290,19 @@ class InputGuard:
 
         A node of another name is an intruder; so is a second publisher under the sender's
         name (a node that forges it): a run has one node of each name, with one publisher
-        per topic, so two of them cannot both be genuine.
+        per topic, so two of them cannot both be genuine -- unless all but one belong to a
+        process that is gone (:func:`stale_publisher`): a sender killed and started again
+        by the launcher stays in DDS discovery until its lease runs out (about 20 s), and
+        that dead participant is no forger.
         """
         foreign, unnamed, named = [], False, 0
-        for info in node.get_publishers_info_by_topic(self.topic):
+        infos = list(node.get_publishers_info_by_topic(self.topic))
+        own = [i for i in infos if i.node_namespace.rstrip("/") + "/" + i.node_name
+               == "/" + self.sender]
+        if len(own) > 1:                   # a restarted sender's previous life is not a forger
+            stale = {id(i) for i in own if stale_publisher(node, i)}
+            infos = [i for i in infos if id(i) not in stale]
+        for info in infos:
             if info.node_name in UNKNOWN_NAMES or info.node_namespace in UNKNOWN_NAMES:
                 unnamed = True
                 continue
@@ -316,6 +325,73 @@ class InputGuard:
             raise NodeFailure(f"{self.node_name}: {self.topic}: published by "
                               f"{', '.join(sorted(foreign))}; only /{self.sender} may publish "
                               "it, the run cannot trust this input (docs/security.md)")
+
+
+FASTDDS_VENDOR = (1, 15)
+"""The RTPS vendor id of eProsima Fast DDS, the first two bytes of its GUIDs (and of rmw's
+endpoint GIDs)."""
+
+
+def _guid_process(gid) -> tuple[tuple[int, int], int] | None:
+    """(host id, low 16 bits of the process id) of a Fast DDS endpoint GID, or None.
+
+    Fast DDS makes a participant's GUID prefix as vendor id (2 bytes), host id (2), process
+    id (2, little-endian: the pid's low 16 bits), a random number (2), participant id (4).
+    """
+    raw = list(gid or ())
+    if len(raw) < 12 or tuple(raw[:2]) != FASTDDS_VENDOR:
+        return None
+    return (raw[2], raw[3]), raw[4] | raw[5] << 8
+
+
+def _own_host(node) -> tuple[int, int] | None:
+    """The host id in this process's own participant GUID (from its /rosout publisher)."""
+    host = getattr(node, "_netmrac_host_id", ...)
+    if host is ...:
+        host = None
+        for info in node.get_publishers_info_by_topic("/rosout"):
+            if info.node_name == node.get_name() and \
+                    info.node_namespace == node.get_namespace():
+                found = _guid_process(info.endpoint_gid)
+                host = found[0] if found else None
+                break
+        if host is not None:
+            try:
+                node._netmrac_host_id = host
+            except AttributeError:          # a node that takes no attributes: look again
+                pass
+    return host
+
+
+def _live_pids_low16() -> set[int]:
+    """The low 16 bits of every live (not zombie) process id on this machine."""
+    live = set()
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        try:
+            with open(f"/proc/{name}/stat", "rb") as fh:
+                state = fh.read(512).rsplit(b")", 1)[1].split()[0]
+        except (OSError, IndexError):
+            continue                        # gone meanwhile
+        if state not in (b"Z", b"X"):
+            live.add(int(name) & 0xFFFF)
+    return live
+
+
+def stale_publisher(node, info) -> bool:
+    """Whether the publisher ``info`` belongs to a participant whose process is gone.
+
+    Only provable on this machine: the endpoint GID's host id must be this process's own
+    and no live process may have the pid it names (its low 16 bits, so a live process that
+    happens to share them keeps the publisher counted: a false alarm at worst, never a
+    forger let through). A publisher on another host is never taken for stale.
+    """
+    found = _guid_process(info.endpoint_gid)
+    host = _own_host(node)
+    if found is None or host is None or found[0] != host:
+        return False
+    return found[1] not in _live_pids_low16()
 
 
 def _sample_problem(data: bytes, sender: str) -> str:

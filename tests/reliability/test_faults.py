@@ -129,6 +129,57 @@ def test_recorder_killed_stops_the_run(tmp_path):
     assert len(traj.t) > 0 and np.isfinite(traj.y).all()
 
 
+def _files_bytes(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+def test_recorder_restarted_by_hand_keeps_every_byte_of_the_killed_one(tmp_path):
+    """Issue 24, class 1: kill -9 of the recorder mid-run, then the recorder started again by
+    hand from the run's params file (README: any node can be). The killed recorder's bag is
+    its run's only record: the new recorder moves it aside whole, says so in one line and
+    records anew; not one byte of the old bag changes."""
+    import os
+    import subprocess
+    import sys
+
+    from netmrac.launch.domains import reserve_domain
+    from netmrac.launch.environment import child_environment
+    from launcher_output import OutputLines
+
+    path = write_case(tmp_path, "star", 3, duration=60.0)
+    with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "20") as run:
+        run.wait_for(r"progress: round [1-9]\d*/")
+        os.kill(node_pid(run.proc.pid, "netmrac.bag.recorder"), signal.SIGKILL)
+        run.wait_for(r"error: recorder failed \(exit code -9\)", timeout=60)
+        assert run.wait(timeout=90) == 1, run.text
+    (run_dir,) = (tmp_path / "runs").iterdir()
+    bag = run_dir / "bag"
+    killed = _files_bytes(bag)
+    assert killed and sum(map(len, killed.values())) > 0 and "metadata.yaml" not in killed
+    assert (run_dir / ".bag.netmrac-recording").exists()      # the killed one's marker
+    # started by hand as the README says, in a domain of its own (no run is there to record)
+    with reserve_domain() as domain:
+        env = child_environment(domain.domain_id, log_dir=tmp_path / "hand-ros-log")
+        proc = subprocess.Popen([sys.executable, "-m", "netmrac.bag.recorder", "--ros-args",
+                                 "--params-file", str(run_dir / "params" / "recorder.yaml")],
+                                env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                text=True)
+        out = OutputLines(proc)
+        try:
+            _, said = out.wait_for(r"moved unchanged to (\S+); recording anew", 120)
+            out.wait_for(r"netmrac: created recorder", 120)
+        finally:
+            proc.send_signal(signal.SIGINT)
+            code = proc.wait(timeout=60)
+            out.join(timeout=10)
+    assert code == 130, out.text()
+    aside = run_dir / "bag.attempt-1"
+    assert said.group(1) == str(aside), out.text()
+    assert _files_bytes(aside) == killed          # every byte the killed recorder wrote
+    assert (bag / "metadata.yaml").exists()       # the new attempt's own (empty) bag, closed
+    assert "Traceback" not in out.text()
+
+
 def test_a_grouped_process_names_the_silent_neighbour_and_the_round(tmp_path):
     """Agents 1-2 share a process (stepped as one set); agent 3, alone, is frozen (and the
     recorder and the leader, whose own watchdogs could speak first): the group fails after
@@ -177,6 +228,52 @@ def test_diverging_run_names_agent_and_time(tmp_path, capfd, group):
     assert traj.t[-1] >= t_fail - 2 * scenario.timing.delta
     assert np.isfinite(traj.y).all() and np.abs(traj.y).max() <= 1e8
     assert not any(p.name.startswith("fastrtps") for p in (tmp_path / "runs").rglob("*"))
+
+
+def test_agent_killed_right_after_creation_is_restarted_not_taken_for_a_forger(tmp_path):
+    """Issue 24, class 6: kill -9 of an agent right after it is created. The launcher starts
+    it again; its dead participant stays in the others' DDS discovery until its lease runs
+    out, under the same node name. The input guard tells that dead participant (its process
+    is gone) from a forger (a live process), so the run completes and equals the
+    simulation -- no false security alarm, no 60 s wait."""
+    import os
+
+    path = write_case(tmp_path, "star", 3, duration=1.0)
+    scenario = load_scenario(path)
+    with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "20") as run:
+        run.wait_for(r"\[agent_2\] netmrac: created agent_2")
+        os.kill(node_pid(run.proc.pid, "--agents 2 "), signal.SIGKILL)
+        code = run.wait(timeout=240)
+    assert code == 0, run.text
+    assert re.search(r"agent_2.*exited with code -9 before printing 'READY agent_2'; "
+                     r"starting it again \(attempt 2\)", run.text), run.text
+    assert "forge" not in run.text and "cannot trust" not in run.text, run.text
+    (bag,) = (tmp_path / "runs").glob("*/bag")
+    traj = _load(bag).trajectory
+    np.testing.assert_allclose(traj.y, simulate(scenario).y, rtol=1e-9, atol=1e-12)
+
+
+def test_a_node_that_fails_after_it_is_ready_ends_the_start_with_its_own_error():
+    """While the start waits for others, a node that was ready and then failed is the cause:
+    the start ends at once with its error line, not with a start-up timeout of another node."""
+    import sys
+
+    from netmrac.base.errors import RunError
+    from netmrac.launch.supervisor import ChildSpec, Supervisor
+
+    py = sys.executable
+    sup = Supervisor()
+    try:
+        with pytest.raises(RunError) as caught:
+            sup.start_many([
+                ChildSpec("quick", (py, "-c", "import sys, time; print('READY quick', flush="
+                                    "True); time.sleep(0.5); print('error: quick: bad input "
+                                    "seen', flush=True); sys.exit(3)"), ready_line="READY quick"),
+                ChildSpec("slow", (py, "-c", "import time; time.sleep(120)"),
+                          ready_line="READY slow", ready_timeout=100)])
+        assert str(caught.value) == "quick failed (exit code 3): quick: bad input seen"
+    finally:
+        sup.stop()
 
 
 def test_node_hanging_at_start_is_restarted_once(tmp_path, capfd):
