@@ -66,17 +66,17 @@ class RunInfoMismatchWarning(UserWarning):
     """The scenario analysed (attached or supplied) disagrees with the recorder's run info."""
 
 
-_INFO_OF_SCENARIO = {"dt": lambda s: s.timing.dt, "tuner": lambda s: s.tuner.kind,
-                     "error_form": lambda s: s.error_form, "graph": lambda s: s.graph.name,
-                     "m": lambda s: s.m}
-"""What the run info records, read from a scenario (``delta`` is checked on the stamps and
-``duration`` taken from the run info, since a run may override the file's)."""
+_INFO_OF_SCENARIO = {"dt": lambda s: s.timing.dt, "delta": lambda s: s.timing.delta,
+                     "tuner": lambda s: s.tuner.kind, "error_form": lambda s: s.error_form,
+                     "graph": lambda s: s.graph.name, "m": lambda s: s.m}
+"""What the run info records, read from a scenario (``delta`` is also checked on the stamps,
+``duration`` is taken from the run info, since a run may override the file's)."""
 
 
 def check_run_info(source: str, scenario: Scenario, info: dict[str, Any]) -> None:
     """One warning naming every run-info entry the scenario contradicts (the norms are of the
     recorded signals and stand; gains, theta* and labels follow the scenario)."""
-    differ = [f"{key} {info[key]!r} (the scenario: {of(scenario)!r})"
+    differ = [f"{key} {quote(info[key])} (the scenario: {quote(of(scenario))})"
               for key, of in _INFO_OF_SCENARIO.items()
               if key in info and info[key] != of(scenario)]
     if differ:

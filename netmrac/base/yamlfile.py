@@ -121,6 +121,17 @@ def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool
     return mapping
 
 
+def _construct_unknown(loader: _StrictLoader, node: yaml.Node):
+    """A node whose tag has no constructor: a merge key ``<<`` or a foreign tag, one line in
+    netmrac's words (PyYAML's is "could not determine a constructor for the tag ...")."""
+    if node.tag == "tag:yaml.org,2002:merge":
+        problem = "a merge key (<<) is not expanded by netmrac: write the keys out"
+    else:
+        problem = f"the tag {quote(node.tag)} is not read by netmrac (plain YAML only: " \
+                  "mappings, lists, text, numbers, true/false)"
+    raise yaml.constructor.ConstructorError(None, None, problem, node.start_mark)
+
+
 def _construct_int(loader: _StrictLoader, node: yaml.ScalarNode) -> int:
     """An integer, or one YAML error for one too long to convert (Python's 4300 digits)."""
     try:
@@ -168,6 +179,7 @@ for _loader in {_StrictLoader, _StrictCLoader}:
     _loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
     _loader.add_constructor("tag:yaml.org,2002:int", _construct_int)
     _loader.add_constructor("tag:yaml.org,2002:str", _construct_str)
+    _loader.add_constructor(None, _construct_unknown)
     # YAML 1.1 reads 1e-3 (no dot) as text; users write it as a number, so resolve it as one.
     _loader.add_implicit_resolver(
         "tag:yaml.org,2002:float",

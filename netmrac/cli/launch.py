@@ -38,14 +38,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Launch the run, then print the summary of its bag; the run's exit code."""
-    from netmrac.launch.run import LaunchOptions, launch, parse_only
+    from netmrac.launch.run import LaunchOptions, check_group, launch, parse_only
     from netmrac.launch.summary import run_summary
 
-    if args.group < 0:
-        raise ConfigError("--group", "", f"is {args.group}", "K >= 1, or 0 for one per agent")
+    check_group(args.group)
     output_dir(args.out, "--out")
     scenario = load(args)
-    only = parse_only(args.only, scenario.m) if args.only else ()
+    only = parse_only(args.only, scenario.m) if args.only is not None else ()
     if only and args.domain_id is None:
         raise ConfigError("--only", "", "needs --domain-id: every host of the run must use "
                           "the same domain", "--domain-id N")

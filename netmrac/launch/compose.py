@@ -26,7 +26,7 @@ from netmrac.launch.environment import (DISCOVERY_RANGES, MAX_DOMAIN_ID, PROFILE
                                         RMW_IMPLEMENTATION)
 from netmrac.launch.fastdds import MAX_PARTICIPANTS_LIMIT, write_profile
 from netmrac.launch.params_files import recorder_parameters, write_params_files
-from netmrac.launch.run import agent_groups, check_distributable
+from netmrac.launch.run import agent_groups, check_distributable, check_group
 from netmrac.wire import agent_node
 
 NETWORKS = ("bridge", "host")
@@ -113,8 +113,7 @@ def write_compose(scenario: Scenario, output: Path, *, network: str = "bridge",
     if not 0 <= domain_id <= MAX_DOMAIN_ID:
         raise ConfigError("--domain-id", "", f"{domain_id} is not a valid ROS domain id",
                           f"an integer in 0..{MAX_DOMAIN_ID}")
-    if group < 0:
-        raise ConfigError("--group", "", f"is {group}", "K >= 1, or 0 for one per agent")
+    check_group(group)
     if user is not None and not (re.fullmatch(r"\d{1,10}(:\d{1,10})?", user) and all(
             int(part) <= MAX_ID for part in user.split(":"))):
         raise ConfigError("--user", "", f"is {quote(user)}",

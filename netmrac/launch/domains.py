@@ -149,7 +149,7 @@ def reserve_domain(requested: int | None = None, *, id_range: range = AUTO_RANGE
         path = directory / f"{requested}.lock"
         fd = _try_lock(path)
         if fd is None:
-            raise ConfigError("--domain-id", "", f"ROS domain {requested} is in use by "
+            raise ConfigError("--domain-id", "", f"ROS domain {requested} "
                               f"{_describe_holder(path)}",
                               "another id, or leave --domain-id out to pick a free one")
         return DomainReservation(requested, path, fd)
@@ -286,22 +286,26 @@ def _read_pid(path: Path) -> int | None:
 
 
 def _describe_holder(path: Path) -> str:
-    """Human words for who holds the lock on ``path``."""
+    """Why the domain of lock file ``path`` cannot be taken: ``is in use by <who>``, or
+    ``cannot be used: <what is wrong with its lock file>`` when no run holds it."""
     try:
         st = os.lstat(path)
     except OSError:
         st = None
     if st is not None and stat.S_ISLNK(st.st_mode):
-        return f"nobody: {path} is a symlink, which netmrac never follows (remove it)"
+        return (f"cannot be used: its lock file {path} is a symlink, which netmrac never "
+                "follows (remove it)")
     if st is not None and not stat.S_ISREG(st.st_mode):
-        return f"nobody: {path} is not a regular file (remove it)"
+        return f"cannot be used: its lock file {path} is not a regular file (remove it)"
     if st is not None and st.st_uid != os.geteuid():
-        return f"another user (uid {st.st_uid}) whose lock file {path} netmrac may not use"
+        return (f"is in use by another user (uid {st.st_uid}), whose lock file {path} netmrac "
+                "may not use")
     if st is not None and st.st_nlink != 1:
-        return f"nobody: {path} has {st.st_nlink} hard links, so netmrac does not write it"
+        return (f"cannot be used: its lock file {path} has {st.st_nlink} hard links, so "
+                "netmrac does not write it (remove it)")
     pid = _read_pid(path)
     if pid is None:
-        return f"another netmrac run (lock {path})"
+        return f"is in use by another netmrac run (lock {path})"
     try:
         os.kill(pid, 0)
         alive = True
@@ -310,9 +314,9 @@ def _describe_holder(path: Path) -> str:
     except PermissionError:
         alive = True
     if alive:
-        return f"netmrac run PID {pid} (lock {path})"
-    return (f"the node processes of netmrac run PID {pid}, which has exited but left them "
-            f"running (lock {path})")
+        return f"is in use by netmrac run PID {pid} (lock {path})"
+    return (f"is in use by the node processes of netmrac run PID {pid}, which has exited but "
+            f"left them running (lock {path})")
 
 
 def _domain_ports(domain_id: int) -> set[int]:

@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from netmrac.base.errors import ConfigError, RunError
+from netmrac.base.errors import ConfigError, RunError, quote
 from netmrac.base.files import check_output_dir, create_new_file, make_dir, write_file
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
@@ -82,9 +82,20 @@ def check_rt_priority(priority, mode: str) -> None:
                           "no deadlines", "--mode realtime, or leave it out")
 
 
+def check_group(group) -> int:
+    """``--group K``: an integer in 0..MAX_AGENTS (0: one process per agent; K >= m puts
+    every agent into one process); else one ConfigError line."""
+    from netmrac.graph.graph import MAX_AGENTS
+
+    if isinstance(group, bool) or not isinstance(group, int) or not 0 <= group <= MAX_AGENTS:
+        raise ConfigError("--group", "", f"is {quote(group)}",
+                          f"K in 1..{MAX_AGENTS} agents per process, or 0 for one per agent")
+    return group
+
+
 def agent_groups(m: int, group: int) -> list[list[int]]:
     """Agent ids per process: one each, or ``group`` per process."""
-    size = group if group > 0 else 1
+    size = check_group(group) or 1
     ids = list(range(1, m + 1))
     return [ids[k:k + size] for k in range(0, m, size)]
 
@@ -377,7 +388,11 @@ def _report_first_stopped(result: LaunchResult, scenario, last: dict[str, int] |
 def parse_only(text: str, m: int) -> tuple[str, ...]:
     """``leader,recorder`` / ``agents:1-4`` / ``agent_3,agents:5-6`` -> node names."""
     names: list[str] = []
-    for part in filter(None, (p.strip() for p in text.split(","))):
+    parts = [p.strip() for p in str(text).split(",")]
+    if "" in parts:
+        raise ConfigError("--only", "", f"{quote(text)} holds an empty name",
+                          "a comma list of leader, recorder, agent_<i>, agents:<i>-<j>")
+    for part in parts:
         if part in ("leader", "recorder"):
             names.append(part)
         elif part.startswith("agents:") or part.startswith("agent_"):
@@ -396,6 +411,10 @@ def parse_only(text: str, m: int) -> tuple[str, ...]:
                               "a comma list of leader, recorder, agent_<i>, agents:<i>-<j>")
     if not names:
         raise ConfigError("--only", "", "selects no node", "leader, recorder, agents:1-4")
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ConfigError("--only", "", f"names {', '.join(twice)} more than once",
+                          "each node once: leader, recorder, agent_3, agents:1-4")
     return tuple(names)
 
 

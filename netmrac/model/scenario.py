@@ -542,7 +542,7 @@ def _link(f: Fields, key: str, name: Any, g: Graph | None,
     """(receiver, sender) of a link name ``"i<-j"`` that exists in ``g``."""
     match = LINK_NAME.match(name) if isinstance(name, str) else None
     if match is None:
-        raise f.error(key, f"{name!r} is not a link name", '"i<-j" with agent ids, or "i<-leader"')
+        raise f.error(key, f"{quote(name)} is not a link name", '"i<-j" with agent ids, or "i<-leader"')
     receiver = int(match.group(1))
     sender: int | str = match.group(2) if match.group(2) == LEADER else int(match.group(2))
     if g is None:
@@ -613,7 +613,11 @@ def _agents(top: Fields, g: Graph, leader: TransferFunction, poles, bias: bool,
         raise pf.error("agents", "must be a mapping of agent id to plant",
                        "{3: {num: [...], den: [...]}}")
     for key in overrides_raw:
-        if isinstance(key, bool) or not isinstance(key, int) or not 1 <= key <= g.m:
+        if isinstance(key, bool) or not isinstance(key, int):      # 2.0, '2', true: no id
+            raise ConfigError(top.source, f"plants.agents.{key}",
+                              f"the key {quote(key)} ({type(key).__name__}) is not an agent id",
+                              f"integer agent ids 1..{g.m}, written without quotes or a point")
+        if not 1 <= key <= g.m:
             raise ConfigError(top.source, f"plants.agents.{key}",
                               f"names an agent the graph {g.source} does not have",
                               f"agent ids 1..{g.m}")

@@ -352,7 +352,7 @@ def _own_host(node) -> tuple[int, int] | None:
         for info in node.get_publishers_info_by_topic("/rosout"):
             if info.node_name == node.get_name() and \
                     info.node_namespace == node.get_namespace():
-                found = _guid_process(info.endpoint_gid)
+                found = _guid_process(getattr(info, "endpoint_gid", None))
                 host = found[0] if found else None
                 break
         if host is not None:
@@ -387,9 +387,11 @@ def stale_publisher(node, info) -> bool:
     happens to share them keeps the publisher counted: a false alarm at worst, never a
     forger let through). A publisher on another host is never taken for stale.
     """
-    found = _guid_process(info.endpoint_gid)
+    found = _guid_process(getattr(info, "endpoint_gid", None))
+    if found is None:
+        return False
     host = _own_host(node)
-    if found is None or host is None or found[0] != host:
+    if host is None or found[0] != host:
         return False
     return found[1] not in _live_pids_low16()
 

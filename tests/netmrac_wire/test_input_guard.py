@@ -5,6 +5,7 @@ sender's own name (a node forging it, whose samples would be well formed) fails 
 """
 from __future__ import annotations
 
+import os
 from types import SimpleNamespace
 
 import pytest
@@ -40,6 +41,64 @@ def test_a_second_publisher_under_the_senders_name_is_a_forgery():
     with pytest.raises(NodeFailure, match=r"/agent_2/y: published by 2 publishers that call "
                                           r"themselves /agent_2 .*forge its name"):
         guard().check_publishers(FakeNode("agent_2", "agent_2"))
+
+
+def _gid(pid: int, host: tuple[int, int] = (7, 9)) -> list[int]:
+    """A Fast DDS endpoint GID: vendor 1.15, host id, the pid's low 16 bits, random, ids."""
+    return [1, 15, *host, pid & 0xFF, (pid >> 8) & 0xFF, 33, 44, 0, 0, 0, 1, 0, 0, 19, 3]
+
+
+class DiscoveryNode:
+    """A node whose ROS graph holds publishers with GIDs, and its own /rosout publisher."""
+
+    def __init__(self, publishers, host=(7, 9)):
+        self.publishers, self.host = publishers, host
+
+    def get_name(self):
+        return "agent_3"
+
+    def get_namespace(self):
+        return "/"
+
+    def get_publishers_info_by_topic(self, topic):
+        if topic == "/rosout":
+            return [SimpleNamespace(node_name="agent_3", node_namespace="/",
+                                    endpoint_gid=_gid(os.getpid(), self.host))]
+        return [SimpleNamespace(node_name=n, node_namespace="/", endpoint_gid=g)
+                for n, g in self.publishers]
+
+
+def _dead_pid() -> int:
+    """A pid whose low 16 bits no live process has (a participant whose process is gone)."""
+    live = {int(p) & 0xFFFF for p in os.listdir("/proc") if p.isdigit()}
+    return next(p for p in range(300, 0xFFFF) if p not in live)
+
+
+def test_a_restarted_senders_dead_participant_is_not_a_forger():
+    """Issue 24, class 6: the sender killed and started again lingers in discovery under its
+    name until its lease runs out; its process is gone, so it is not counted."""
+    dead = _dead_pid()
+    guard().check_publishers(DiscoveryNode([("agent_2", _gid(dead)),
+                                            ("agent_2", _gid(os.getppid()))]))
+
+
+def test_a_second_live_publisher_under_the_senders_name_stays_a_forgery():
+    with pytest.raises(NodeFailure, match="2 publishers that call themselves /agent_2"):
+        guard().check_publishers(DiscoveryNode([("agent_2", _gid(os.getpid())),
+                                                ("agent_2", _gid(os.getppid()))]))
+
+
+def test_a_dead_looking_publisher_of_another_host_is_never_taken_for_stale():
+    dead = _dead_pid()
+    with pytest.raises(NodeFailure, match="2 publishers that call themselves /agent_2"):
+        guard().check_publishers(DiscoveryNode([("agent_2", _gid(dead, host=(1, 2))),
+                                                ("agent_2", _gid(os.getpid()))]))
+
+
+def test_only_the_senders_own_name_is_forgiven_a_dead_participant():
+    with pytest.raises(NodeFailure, match="published by /intruder"):
+        guard().check_publishers(DiscoveryNode([("agent_2", _gid(os.getpid())),
+                                                ("intruder", _gid(_dead_pid()))]))
 
 
 # -- InputGuard.check: each sample against the sender's layout --------------------------------
