@@ -31,6 +31,10 @@ AGENT_TOPIC = re.compile(r"^/agent_(\d+)/")
 E_REL_TOL = 1e-9
 """Recorded e_i against Eq. 3 of the recorded outputs, relative to the largest |y| (sync runs
 reproduce it exactly; a wrong weight moves it by the order of the outputs)."""
+DAMAGED_ROUNDS = 2
+AGREEING_ROUNDS = 20
+"""At most DAMAGED_ROUNDS rounds where the recorded e_i is not Eq. 3, among at least
+AGREEING_ROUNDS where it is: those rounds hold damaged samples, the graph is right."""
 _NUMERIC_INFO = ("delta", "duration", "dt")
 _SUPPLY = "--scenario FILE [--graph FILE] naming what the run ran"
 
@@ -172,6 +176,54 @@ def check_delta(source: str, stamps_ns: np.ndarray, delta_ns: int, origin: str) 
                           "the scenario the run used (--scenario FILE)")
 
 
+STATE_FIELDS = ("y", "e", "u", "theta_0")
+"""Fields every agent state sample has (``/agent_<i>/state``; more follow: g, theta_1, ...)."""
+
+
+FINITE_FIELDS = re.compile(r"^(y|e|u|r|theta_\d+|xi_\d+)$")
+"""Fields whose values a run records finite (``g`` is NaN where the error form has none yet,
+an ``age_`` where nothing was heard yet)."""
+
+
+def check_samples(source: str, topic: str, col, fields: tuple[str, ...] = ()) -> None:
+    """Every sample of ``topic`` is one a netmrac run could have recorded, or one line naming
+    the first that is not: its fields hold ``fields`` (at least one value), the values of the
+    signals (:data:`FINITE_FIELDS`; a leader topic's first) are finite (a run stops where it
+    diverges, so NaN or inf is damage, never a result), and its
+    stamps never go back in storage order (each topic is written round by round; a stamp
+    before its predecessor's is a damaged or edited bag, which would shift values between
+    rounds). The stamps' nanoseconds are checked when the bag is decoded.
+    """
+    allowed = "a bag whose samples are what a netmrac run records"
+    missing = [f for f in fields if f not in col.names]
+    if missing or not col.names:
+        have = ", ".join(col.names) or "no fields"
+        raise ConfigError(source, topic, f"its samples lack the field(s) "
+                          f"{', '.join(missing) or 'any value'} (they have {quote(have)})",
+                          f"{allowed}: {', '.join(fields) or 'one value'}, ...")
+    values = np.asarray(col.values, dtype=np.float64)
+    signal = [j for j, n in enumerate(col.names) if FINITE_FIELDS.match(n)] or [0]
+    bad = np.zeros(values.shape, bool)
+    bad[:, signal] = ~np.isfinite(values[:, signal])
+    if bad.any():
+        row, j = (int(x[0]) for x in np.nonzero(bad))
+        raise ConfigError(source, topic, f"message {row + 1} (stamp {_stamp(col.stamp_ns[row])})"
+                          f" holds {values[row, j]} in field {quote(col.names[j])}",
+                          f"{allowed}: finite values")
+    stamps = np.asarray(col.stamp_ns, dtype=np.int64)
+    back = np.flatnonzero(stamps[1:] < stamps[:-1])
+    if back.size:
+        row = int(back[0]) + 1
+        raise ConfigError(source, topic, f"message {row + 1} has the stamp "
+                          f"{_stamp(stamps[row])}, before message {row}'s "
+                          f"{_stamp(stamps[row - 1])}: its stamps are out of order",
+                          f"{allowed}: stamps in the order of the rounds")
+
+
+def _stamp(ns) -> str:
+    return f"t = {int(ns) / 1e9:.9g} s"
+
+
 def check_sources(origin: str, scenario: Scenario, sources: dict[int, list[str]]) -> None:
     """A realtime agent's ``age_<source>`` fields name what it heard: r, the leader, its
     in-neighbours. They must be those of the graph.
@@ -192,7 +244,8 @@ def check_sources(origin: str, scenario: Scenario, sources: dict[int, list[str]]
 
 
 def check_consensus_error(origin: str, graph_name: str, t: np.ndarray, agents: list[int],
-                          y: np.ndarray, recorded_e: np.ndarray, e: np.ndarray) -> None:
+                          y: np.ndarray, recorded_e: np.ndarray, e: np.ndarray, *,
+                          source: str | None = None) -> None:
     """The e_i the agents recorded must be Eq. 3 of the recorded outputs with these weights.
 
     Call for sync runs without impairments only (elsewhere the agents use held or lost values).
@@ -209,6 +262,21 @@ def check_consensus_error(origin: str, graph_name: str, t: np.ndarray, agents: l
     worst = float(np.nanmax(diff))
     scale = max(1.0, float(np.nanmax(np.abs(y))))
     if worst > E_REL_TOL * scale:
+        # a wrong graph shows wherever the outputs differ; one or two rounds that disagree
+        # among many that agree are damaged samples of those rounds (a value, a stamp)
+        per_round = np.abs(recorded_e - e) > E_REL_TOL * np.maximum(
+            1.0, np.abs(y).max(axis=1, initial=0.0))[:, None]
+        wrong = np.flatnonzero(per_round.any(axis=1))
+        if len(wrong) <= DAMAGED_ROUNDS and len(t) - len(wrong) >= AGREEING_ROUNDS:
+            k = int(wrong[0])
+            who = [agents[c] for c in np.flatnonzero(per_round[k])]
+            states = ", ".join(f"/agent_{i}/state" for i in who[:3]) + (
+                ", ..." if len(who) > 3 else "")
+            raise ConfigError(source or origin, "", f"round {k} (t = {t[k]:.6g} s) of {states} "
+                              "holds a damaged sample: e there is not Eq. 3 of the recorded "
+                              f"outputs, as it is in the other {len(t) - len(wrong)} rounds "
+                              "(the graph is right)", "a bag whose samples are what the run "
+                              "recorded")
         k, col = np.unravel_index(int(np.nanargmax(diff)), diff.shape)
         raise ConfigError(origin, "weights", f"of graph {graph_name} do not match the run: e_"
                           f"{agents[col]} by Eq. 3 of the recorded outputs differs from the "

@@ -101,6 +101,9 @@ def load_run(path: str | os.PathLike[str] | Bag, scenario: str | os.PathLike[str
 
     topics = [LEADER_R, LEADER_Y] + [agent_state(i) for i in agents]
     columns = bag.joint_state_columns(topics)
+    for topic in topics:                # every sample one a run could have recorded
+        checks.check_samples(source, topic, columns[topic],
+                             checks.STATE_FIELDS if topic.endswith("/state") else ())
     checks.check_delta(source, columns[LEADER_R].stamp_ns, period_ns,
                        f"the scenario ({scenario.source})")
     series = {topic: _by_round(columns[topic], period_ns) for topic in topics}
@@ -159,7 +162,7 @@ def load_run(path: str | os.PathLike[str] | Bag, scenario: str | os.PathLike[str
     extra["heard_e"] = heard_e
     if mode == "sync" and scenario.impairments == "none":
         checks.check_consensus_error(graph_origin, scenario.graph.name, rounds * delta, agents,
-                                     y, heard_e, e)
+                                     y, heard_e, e, source=source)
     traj = Trajectory(t=rounds * delta, r=pick(LEADER_R)[:, 0], y_leader=y_l, y=y, e=e,
                       u=np.stack([s["u"] for s in states.values()], axis=1),
                       theta=theta, agent_ids=tuple(agents), layers=layers, meta=meta,

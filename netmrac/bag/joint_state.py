@@ -70,9 +70,21 @@ def decode_joint_states(log_times: list[int], payloads: list[bytes],
     if layout is not None and layout.n_position == len(layout.names):
         bulk = _decode_bulk(layout, payloads)
         if bulk is not None:
-            stamp_ns, values = bulk
+            stamp_ns, values, nanosec = bulk
+            _check_nanosec(nanosec, log_time_ns, where)
             return JointStateColumns(log_time_ns, stamp_ns, layout.frame_id, layout.names, values)
     return _decode_each(log_time_ns, payloads, where)
+
+
+def _check_nanosec(nanosec: np.ndarray, log_time_ns: np.ndarray, where: str) -> None:
+    """Every ``header.stamp.nanosec`` below 10^9 (a valid ROS time), or one line naming the
+    first message that is not (its stamp would be read as another time)."""
+    bad = np.flatnonzero(np.asarray(nanosec) >= 1_000_000_000)
+    if bad.size:
+        i = int(bad[0])
+        raise ConfigError(where, "", f"message {i + 1} (logged at {int(log_time_ns[i])} ns): "
+                          f"header.stamp.nanosec is {int(nanosec[i])}, not below 10^9",
+                          "valid ROS times (nanosec in 0..999999999)")
 
 
 def _decode_bulk(layout: _Layout, payloads: list[bytes]) -> tuple[np.ndarray, np.ndarray] | None:
@@ -93,7 +105,7 @@ def _decode_bulk(layout: _Layout, payloads: list[bytes]) -> tuple[np.ndarray, np
     rows = np.frombuffer(blob, dtype=record)
     stamp_ns = rows["sec"].astype(np.int64) * 1_000_000_000 + rows["nanosec"]
     values = np.ascontiguousarray(rows["values"], dtype=np.float64)
-    return stamp_ns, values
+    return stamp_ns, values, rows["nanosec"]
 
 
 def _same_bytes(blob: bytes, n: int, length: int, spans: tuple[tuple[int, int], ...]) -> bool:
@@ -127,6 +139,8 @@ def _decode_each(log_time_ns: np.ndarray, payloads: list[bytes], where: str) -> 
     names = tuple(first.name)
     frame_id = first.header.frame_id
     column_of = {name: j for j, name in enumerate(names)}
+    _check_nanosec(np.array([m.header.stamp.nanosec for m in messages], dtype=np.int64),
+                   log_time_ns, where)
     stamp_ns = np.array([m.header.stamp.sec * 1_000_000_000 + m.header.stamp.nanosec
                          for m in messages], dtype=np.int64)
     values = np.full((len(messages), len(names)), np.nan)

@@ -275,6 +275,11 @@ def _stamp_of(message: RawMessage) -> int | None:
         raise ConfigError(message.topic, "", f"a {message.msg_type} message of "
                           f"{len(message.data)} bytes holds no stamp",
                           "a bag whose messages are what their topic's type says")
+    sec, nanosec = int.from_bytes(message.data[4:8], "little", signed=True), \
+        int.from_bytes(message.data[8:12], "little")
+    if nanosec >= 1_000_000_000:
+        raise ConfigError(message.topic, "", f"a message stamped {sec} s {nanosec} ns: nanosec "
+                          "is not below 10^9", "valid ROS times (nanosec in 0..999999999)")
     return stamp_ns(message.data)
 
 
