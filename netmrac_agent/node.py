@@ -24,6 +24,7 @@ import sys
 import time
 from typing import Sequence
 
+import netmrac.wire.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String

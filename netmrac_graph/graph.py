@@ -31,7 +31,7 @@ import numpy as np
 import yaml
 
 from netmrac.base.errors import ConfigError, quote
-from netmrac.base.files import write_file
+from netmrac.base.files import check_output_file, write_file
 from netmrac.base.text import check_free_text, check_name
 from netmrac.base.yamlfile import Fields, read_yaml
 
@@ -320,7 +320,8 @@ def save_graph(graph: Graph, path: str | Path) -> None:
     graph : Graph
         The graph to save.
     path : str or Path
-        The file; it is overwritten.
+        The file, in an existing folder; an existing file is replaced (written anew and
+        renamed into place). A symbolic link is refused: nothing is written through one.
 
     Returns
     -------
@@ -341,6 +342,7 @@ def save_graph(graph: Graph, path: str | Path) -> None:
     if not isinstance(graph, Graph):
         raise ConfigError("save_graph", "graph", f"is {quote(graph)}",
                           "a Graph (load_graph, make_graph, star_graph, ...)")
+    check_output_file(path, "save_graph path")    # a link is refused, as for graph -o
     try:
         write_file(path, dump_graph_yaml(graph))
     except OSError as exc:

@@ -16,6 +16,7 @@ import time
 
 import numpy as np
 
+import netmrac.wire.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState

@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import netmrac.wire.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Int64, String
