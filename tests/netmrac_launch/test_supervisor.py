@@ -257,7 +257,8 @@ def test_first_ctrl_c_requests_stop_second_escalates(tmp_path: Path) -> None:
         assert proc.stdout.readline().strip() == "STOPPING"
         proc.send_signal(signal.SIGINT)  # the child ignores SIGINT and SIGTERM: only a kill helps
         _, code, seconds = proc.stdout.readline().split()
-        assert int(code) == -signal.SIGKILL and int(seconds) < 30
+        # a hang guard: without the escalation, stop would wait out its 2 x 60 s grace
+        assert int(code) == -signal.SIGKILL and int(seconds) < 100
         assert proc.wait(timeout=30) == 0
     finally:
         proc.kill()

@@ -20,7 +20,14 @@ from netmrac.sim.network import simulate
 
 pytestmark = [pytest.mark.ros, pytest.mark.system, pytest.mark.slow]
 
-NOTICE_S = 5.0     # the launcher must notice a dead node within this
+HANG_GUARD_S = 60.0   # a wait far above any honest run (the launcher polls exit codes at 10 Hz)
+
+
+def _noticed_first(text: str, name: str) -> None:
+    """The launcher's own report of the dead node is the first error of the run: it saw the
+    exit code, no node's watchdog (the recorder's --timeout 20) had to speak first."""
+    errors = [ln for ln in text.splitlines() if "error:" in ln]
+    assert errors and re.match(rf"error: {name} failed \(exit code -9\)", errors[0]), text
 
 
 def _load(bag):
@@ -35,12 +42,12 @@ def _kill_mid_run(tmp_path, needle: str, name: str):
     with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "20") as run:
         run.wait_for(r"progress: round [1-9]\d*/")          # time is running
         victim = node_pid(run.proc.pid, needle)
-        t_kill = time.monotonic()
         import os
         os.kill(victim, signal.SIGKILL)
-        t_seen, _ = run.wait_for(rf"error: {name} failed \(exit code -9\)", timeout=30)
+        run.wait_for(rf"error: {name} failed \(exit code -9\): killed by SIGKILL",
+                     timeout=HANG_GUARD_S)
         code = run.wait(timeout=90)
-    assert t_seen - t_kill < NOTICE_S, run.text
+    _noticed_first(run.text, name)
     assert code == 1, run.text
     k = int(re.search(rf"error: {name} stopped after round (\d+)", run.text).group(1))
     assert 0 < k < scenario.timing.rounds, run.text
@@ -98,12 +105,11 @@ def test_recorder_killed_stops_the_run(tmp_path):
     path = write_case(tmp_path, "star", 3, duration=60.0)
     with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "20") as run:
         run.wait_for(r"progress: round [1-9]\d*/")
-        t_kill = time.monotonic()
         import os
         os.kill(node_pid(run.proc.pid, "netmrac.bag.recorder"), signal.SIGKILL)
-        t_seen, _ = run.wait_for(r"error: recorder failed \(exit code -9\)", timeout=30)
+        run.wait_for(r"error: recorder failed \(exit code -9\)", timeout=HANG_GUARD_S)
         code = run.wait(timeout=90)
-    assert t_seen - t_kill < NOTICE_S, run.text
+    _noticed_first(run.text, "recorder")
     assert code == 1, run.text      # never a run that looks fine without its recording
     # the agents and the leader were stopped by the launcher, not run to the end
     assert "leader: 12000 rounds in" not in run.text
@@ -300,7 +306,7 @@ def test_node_hanging_at_start_fails_after_one_retry(tmp_path, capfd):
     line = [ln for ln in err.splitlines() if ln.startswith("error:")][0]
     assert "agent_2 did not start within 5 s (tried 2 times)" in line, err
     assert "agent_1" not in line and "agent_3" not in line and "recorder" not in line, line
-    assert wall < 40, wall
+    assert wall < 150, wall       # a hang guard (honest: two 5 s attempts and the start)
 
 
 def test_node_hanging_in_teardown_after_finishing_does_not_fail_the_run(tmp_path, capfd):

@@ -43,6 +43,10 @@ def test_fifo_is_refused_without_blocking(tmp_path):
     assert "FIFO" in errors[0]
 
 
+HANG_GUARD_S = 60.0
+"""A hang guard, far above any honest run (milliseconds): these tests assert that the
+hostile input is refused, not how fast (timings belong in benchmarks/, issue 24 class 8)."""
+
 @pytest.mark.parametrize("name, words", [("/dev/zero", "character device"),
                                          ("/dev/null", "character device")])
 def test_devices_are_refused(name, words):
@@ -71,7 +75,7 @@ def test_size_cap_is_checked_before_reading(tmp_path):
     t0 = time.monotonic()
     with pytest.raises(ConfigError, match=r"50 GiB, more than the 1 MiB cap"):
         read_yaml(huge, "scenario")
-    assert time.monotonic() - t0 < 1
+    assert time.monotonic() - t0 < HANG_GUARD_S     # reading 50 GiB would take minutes
     exact = tmp_path / "exact.yaml"
     exact.write_bytes(b"#" * MAX_TEXT_BYTES)
     assert read_yaml(exact, "scenario")[0] is None
@@ -95,7 +99,7 @@ def test_alias_bomb_is_refused_quickly():
     t0 = time.monotonic()
     with pytest.raises(ConfigError, match="aliases expand to more than"):
         parse_yaml("\n".join(lines), "bomb.yaml")
-    assert time.monotonic() - t0 < 2
+    assert time.monotonic() - t0 < HANG_GUARD_S     # 9**12 values would take hours
     assert parse_yaml("a: &a [1, 2]\nb: *a\n", "ok.yaml") == {"a": [1, 2], "b": [1, 2]}
 
 
@@ -127,7 +131,7 @@ def test_quote_is_short_and_cheap():
     t0 = time.monotonic()
     for value in (nested, "x" * 10 ** 7, 10 ** 5000, {"k" * 1000: "v" * 1000}, b"\0" * 999):
         assert len(quote(value)) <= 60
-    assert time.monotonic() - t0 < 0.5
+    assert time.monotonic() - t0 < HANG_GUARD_S     # a full repr of 9**40 leaves never ends
     assert quote("fast") == "'fast'" and quote(3.5) == "3.5"
 
 

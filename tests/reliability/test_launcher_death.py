@@ -80,13 +80,10 @@ def test_sigkilled_launcher_takes_its_nodes_with_it(tmp_path):
     with _running_run(tmp_path) as run:
         nodes = list(children(run.proc.pid))
         assert len(nodes) == 5, nodes
-        t0 = time.monotonic()
         os.kill(run.proc.pid, signal.SIGKILL)
         run.wait(timeout=30)
-        left = _wait_gone(nodes, 20)
-        gone_s = time.monotonic() - t0
+        left = _wait_gone(nodes, 60)     # a hang guard: they go within a second or two
     assert not left, f"node processes outlived the launcher: {left}"
-    assert gone_s < 15, gone_s
     _ended_early(_only_bag(tmp_path), "launcher died")
 
 

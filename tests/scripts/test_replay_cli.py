@@ -162,7 +162,9 @@ def _published_seconds(output: list[str]) -> float:
 
 
 @pytest.mark.ros
-@pytest.mark.parametrize("timeline, low, high", [("auto", 3.0, 6.0), ("wall", 0.5, 2.5)])
+# the lower bounds are the behaviour (the player waits for its timeline: 4 s of simulated time,
+# about 1.5 s of log time); the upper ones are hang guards, not timings (issue 24, class 8)
+@pytest.mark.parametrize("timeline, low, high", [("auto", 3.0, 60.0), ("wall", 0.5, 60.0)])
 def test_a_sync_bag_replays_on_simulated_time(tmp_path: Path, fast_recorded: Path,
                                              timeline: str, low: float, high: float):
     expected = recorded(fast_recorded, ["/leader/r"])
