@@ -130,7 +130,7 @@ def test_plot_returns_figures(short):
         assert len(figs["gains"].axes) == 4 and len(figs["errors"].axes) == 2
         assert list(traj.plot(["norms", "outputs"])) == ["outputs", "norms"]
         assert len(set(plt.get_fignums()) - before) == 7      # pyplot figures, shown inline
-        with pytest.raises(ValueError, match="allowed: outputs, errors, inputs, gains, norms"):
+        with pytest.raises(nm.ConfigError, match="allowed: outputs, errors, inputs, gains, norms"):
             traj.plot("output")
     finally:
         for number in set(plt.get_fignums()) - before:

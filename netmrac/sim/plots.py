@@ -90,14 +90,20 @@ def gain_names(p: int) -> list[str]:
 
 
 def selected_kinds(which: str | Iterable[str] | None) -> list[str]:
-    """The kinds ``which`` names, in :data:`KINDS` order; raise ValueError on an unknown one."""
+    """The kinds ``which`` names, in :data:`KINDS` order; one ConfigError line for anything
+    else (an unknown name, a number)."""
+    from netmrac.base.errors import ConfigError, quote
+
     if which is None:
         return list(KINDS)
-    wanted = {which} if isinstance(which, str) else set(which)
-    unknown = sorted(wanted - set(KINDS))
+    try:
+        wanted = {which} if isinstance(which, str) else set(which)
+    except TypeError:
+        wanted = {which}
+    unknown = [k for k in wanted if not isinstance(k, str) or k not in KINDS]
     if unknown:
-        raise ValueError(f"unknown figure {', '.join(map(repr, unknown))} "
-                         f"(allowed: {', '.join(KINDS)})")
+        raise ConfigError("plot", "which", f"names the unknown figure "
+                          f"{', '.join(sorted(quote(k) for k in unknown))}", ", ".join(KINDS))
     return [kind for kind in KINDS if kind in wanted]
 
 
@@ -221,7 +227,10 @@ def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool 
     from matplotlib.lines import Line2D
 
     if len(trajectories) != len(labels):
-        raise ValueError(f"{len(trajectories)} trajectories but {len(labels)} labels")
+        from netmrac.base.errors import ConfigError
+
+        raise ConfigError("plot_overlay", "labels", f"{len(trajectories)} trajectories but "
+                          f"{len(labels)} labels", "one label per trajectory")
     fig = _new_figure(HEIGHTS[OVERLAY], pyplot)
     ax = _axes_column(fig, 2)
     colours = agent_palette(len(trajectories))

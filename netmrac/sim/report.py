@@ -53,8 +53,10 @@ def format_rows(head: list[str], rows: list[list[str]], *, markdown: bool = Fals
 
 
 def describe(meta: dict) -> str:
-    """One line saying what ran."""
-    return (f"{meta.get('scenario')} on {meta.get('graph')} (m = {meta.get('m')}), "
-            f"{meta.get('mode')}, tuner {meta.get('tuner')}, error {meta.get('error_form')}, "
-            f"dt = {meta.get('dt')}, delta = {meta.get('delta')}, "
-            f"{meta.get('coupling', 'sampled')} coupling, T = {meta.get('duration')} s")
+    """One line saying what ran (a bag's run info is escaped to one line of printable text)."""
+    from netmrac.base.errors import one_line
+
+    return one_line(f"{meta.get('scenario')} on {meta.get('graph')} (m = {meta.get('m')}), "
+                    f"{meta.get('mode')}, tuner {meta.get('tuner')}, error "
+                    f"{meta.get('error_form')}, dt = {meta.get('dt')}, delta = {meta.get('delta')}, "
+                    f"{meta.get('coupling', 'sampled')} coupling, T = {meta.get('duration')} s")

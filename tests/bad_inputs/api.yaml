@@ -183,3 +183,11 @@
   code: nm.save_graph("star_3", tmp / "g.yaml")
   expect: ["save_graph: graph: is 'star_3'"]
   note: api-types
+- case: plot-unknown-figure
+  code: traj.plot("output")
+  expect: ["plot: which: names the unknown figure 'output'", outputs, errors]
+  note: api-values
+- case: plot-which-number
+  code: traj.plot(5)
+  expect: ["names the unknown figure 5"]
+  note: api-values

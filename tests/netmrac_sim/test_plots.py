@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from netmrac.base.errors import ConfigError
 from netmrac.model.scenario import load_scenario
 from netmrac.sim import plots
 from netmrac.sim.network import simulate
@@ -21,7 +22,7 @@ def test_selected_kinds():
     assert plots.selected_kinds(None) == list(plots.KINDS)
     assert plots.selected_kinds("gains") == ["gains"]
     assert plots.selected_kinds(("norms", "outputs")) == ["outputs", "norms"]
-    with pytest.raises(ValueError, match="'gain'.*allowed: outputs, errors"):
+    with pytest.raises(ConfigError, match="'gain'.*allowed: outputs, errors"):
         plots.selected_kinds(["gain", "outputs"])
 
 
@@ -182,5 +183,5 @@ def test_overlay_compares_runs(traj, traj13, tmp_path):
     assert top.get_lines()[0].get_color() != top.get_lines()[1].get_color()
     path = plots.write_overlay([traj, traj13], ["star", "random"], tmp_path / "new")
     assert path == tmp_path / "new" / "overlay.png" and path.stat().st_size > 10_000
-    with pytest.raises(ValueError, match="2 trajectories but 1 labels"):
+    with pytest.raises(ConfigError, match="2 trajectories but 1 labels"):
         plots.plot_overlay([traj, traj13], ["star"])
