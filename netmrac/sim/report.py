@@ -41,7 +41,14 @@ def norms_table(report: dict, *, markdown: bool = False) -> str:
 
 
 def format_rows(head: list[str], rows: list[list[str]], *, markdown: bool = False) -> str:
-    """A plain aligned table, or a Markdown one."""
+    """A plain aligned table, or a Markdown one. A cell is one line of printable text (a bag's
+    label may come from any file name): escaped by ``one_line``, and ``|`` as ``\\|`` in
+    Markdown, so no cell can end a row or add a column."""
+    from netmrac.base.errors import one_line
+
+    cell = (lambda x: one_line(x).replace("|", "\\|")) if markdown else one_line  # noqa: E731
+    head = [cell(x) for x in head]
+    rows = [[cell(x) for x in r] for r in rows]
     if markdown:
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         lines += ["| " + " | ".join(r) + " |" for r in rows]
