@@ -143,6 +143,13 @@ class RunError(NetmracError):
     exit_code = 1
 
 
+class NodeFailure(NetmracError):
+    """A ROS node ends its run: a silent input, a diverged state, an untrusted sample, bad
+    parameters found at run time. The node prints the one line and exits with 3."""
+
+    exit_code = 3
+
+
 def safe_console() -> None:
     """Make stdout and stderr unable to fail on a character: what the terminal's encoding
     (``PYTHONIOENCODING=ascii``, a C locale) cannot show is written as a backslash escape
