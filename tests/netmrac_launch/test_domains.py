@@ -151,6 +151,9 @@ def test_planted_symlink_is_neither_followed_nor_modified(tmp_path: Path) -> Non
     with pytest.raises(ConfigError) as err:
         reserve_domain(42, lock_dir=lock_dir)
     assert "symlink" in str(err.value) and "\n" not in str(err.value)
+    # no run holds it: the line says why it cannot be used, not "in use by nobody"
+    assert "ROS domain 42 cannot be used: its lock file" in str(err.value), err.value
+    assert "nobody" not in str(err.value)
     # an automatic pick skips the planted name and takes another id
     with reserve_domain(None, id_range=range(42, 44), lock_dir=lock_dir,
                         skip_busy_ports=False) as res:
