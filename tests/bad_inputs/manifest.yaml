@@ -278,7 +278,7 @@
 - case: launch-group-negative
   cli: launch
   argv: [scenario_ok.yaml, --group, '-1', --out, '{tmp}/runs']
-  expect: [--group, is -1, K >= 1]
+  expect: [--group, is -1, K in 1..1000]
 - case: launch-domain-id-range
   cli: launch
   argv: [scenario_ok.yaml, --domain-id, '999', --out, '{tmp}/runs']
