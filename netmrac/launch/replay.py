@@ -276,6 +276,11 @@ def _stamp_of(message: RawMessage) -> int | None:
         raise ConfigError(message.topic, "", f"a {message.msg_type} message of "
                           f"{len(message.data)} bytes holds no stamp",
                           "a bag whose messages are what their topic's type says")
+    sec, nanosec = int.from_bytes(message.data[4:8], "little", signed=True), \
+        int.from_bytes(message.data[8:12], "little")
+    if nanosec >= 1_000_000_000:
+        raise ConfigError(message.topic, "", f"a message stamped {sec} s {nanosec} ns: nanosec "
+                          "is not below 10^9", "valid ROS times (nanosec in 0..999999999)")
     return stamp_ns(message.data)
 
 
@@ -511,11 +516,15 @@ def check_replay_options(args) -> None:
     for option, value, low_open in (("--wait-timeout", args.wait_timeout, True),
                                     ("--discovery-time", args.discovery_time, False)):
         check_number(value, option, "", low=0.0, low_open=low_open, high=MAX_TIMEOUT)
+    top = max_domain_id(DEFAULT_MAX_PARTICIPANTS)
     if args.domain_id is not None:
-        top = max_domain_id(DEFAULT_MAX_PARTICIPANTS)
         if not 0 <= args.domain_id <= top:
             raise ConfigError("--domain-id", "", f"is {args.domain_id}", f"an integer in "
                               f"0..{top} (Fast DDS's port formula, as for netmrac launch)")
+    else:                   # the player joins the environment's domain: check it the same way
+        from netmrac.wire.environment import check_ros_environment
+
+        check_ros_environment(max_domain_id=top)
 
 
 def _main(argv: list[str] | None) -> int:

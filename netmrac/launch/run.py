@@ -14,8 +14,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from netmrac.base.errors import ConfigError, RunError
-from netmrac.base.files import check_output_dir
+from netmrac.base.errors import ConfigError, RunError, quote
+from netmrac.base.files import check_output_dir, create_new_file, make_dir, write_file
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
 from netmrac.wire.node_tools import (CREATED_LINE, EXIT_GRACE, FINISHED_LINE, MAX_RT_PRIORITY,
@@ -27,6 +27,7 @@ from netmrac.launch.environment import MAX_DOMAIN_ID, child_environment
 from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
 from netmrac.launch.params_files import write_params_files
 from netmrac.launch.supervisor import ChildSpec, Supervisor, cleanup_shm, install_signal_handlers, snapshot_shm
+from netmrac.launch.supervisor import failure_line
 
 READY_TIMEOUT = 60.0     # s for a node process to be matched (then one retry)
 MAX_PROCESSES = 30       # Fast DDS localhost discovery reaches ~32 participants per domain
@@ -84,9 +85,20 @@ def check_rt_priority(priority, mode: str) -> None:
                           "no deadlines", "--mode realtime, or leave it out")
 
 
+def check_group(group) -> int:
+    """``--group K``: an integer in 0..MAX_AGENTS (0: one process per agent; K >= m puts
+    every agent into one process); else one ConfigError line."""
+    from netmrac.graph.graph import MAX_AGENTS
+
+    if isinstance(group, bool) or not isinstance(group, int) or not 0 <= group <= MAX_AGENTS:
+        raise ConfigError("--group", "", f"is {quote(group)}",
+                          f"K in 1..{MAX_AGENTS} agents per process, or 0 for one per agent")
+    return group
+
+
 def agent_groups(m: int, group: int) -> list[list[int]]:
     """Agent ids per process: one each, or ``group`` per process."""
-    size = group if group > 0 else 1
+    size = check_group(group) or 1
     ids = list(range(1, m + 1))
     return [ids[k:k + size] for k in range(0, m, size)]
 
@@ -118,10 +130,10 @@ def point_latest(run_dir: Path) -> None:
     """Point ``<out>/latest`` at ``run_dir`` (a relative symlink made as a temp link + rename,
     so a link planted there is replaced, never followed; a real folder named ``latest`` is
     left alone)."""
-    from netmrac.base.write import point_link
+    from netmrac.base.files import point_link
 
     try:
-        point_link(run_dir.parent / LATEST, run_dir.name, "--out")
+        point_link(run_dir.parent / LATEST, run_dir.name, option="--out")
     except ConfigError as exc:       # the run goes on without the convenience link
         print(f"warning: {exc}", file=sys.stderr, flush=True)
 
@@ -190,7 +202,7 @@ def _make_run_dir(scenario, opts: LaunchOptions) -> Path:
     for copy in range(1, 101):          # runs started in the same second: -2, -3, ...
         run_dir = out / run_folder_name(*names, copy)
         try:
-            run_dir.mkdir(parents=True, exist_ok=False)
+            make_dir(run_dir, exist_ok=False)
             break
         except FileExistsError:
             continue
@@ -215,10 +227,8 @@ into the bag's end record (``netmrac-end.json``)."""
 def _write_stop_note(path: Path, text: str) -> None:
     """Write down why the run stops (first reason wins); never fails the stop itself."""
     try:
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC,
-                     0o644)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text + "\n")
+        with create_new_file(path) as fh:          # first reason wins: O_EXCL, no link
+            fh.write((text + "\n").encode("utf-8"))
     except OSError:                  # e.g. a full disk: the bag then says "stopped" only
         pass
 
@@ -234,10 +244,10 @@ def _launch(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> Lau
 
 
 def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> LaunchResult:
-    (run_dir / "scenario.yaml").write_text(scenario.text_beside("graph.yaml"))
-    (run_dir / "graph.yaml").write_text(scenario.graph_text)
+    write_file(run_dir / "scenario.yaml", scenario.text_beside("graph.yaml"))
+    write_file(run_dir / "graph.yaml", scenario.graph_text)
     bag = run_dir / "bag"
-    (run_dir / "logs").mkdir(exist_ok=True)
+    make_dir(run_dir / "logs")
     stop_note = run_dir / "logs" / STOP_NOTE
     laplacian = scenario.error_form == "laplacian"
     info = {"scenario": scenario.name, "graph": scenario.graph.name, "mode": opts.mode,
@@ -336,9 +346,9 @@ ENV_RECORDED = ("ROS_", "RMW_", "FASTRTPS_", "FASTDDS_", "NETMRAC_", "RCUTILS_",
 
 def _write_environment(path: Path, env: dict) -> None:
     """Record the ROS/DDS part of the node environment of the run (not the user's whole env)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    make_dir(path.parent)
     chosen = {k: v for k, v in sorted(env.items()) if k.startswith(ENV_RECORDED)}
-    path.write_text(json.dumps(chosen, indent=2) + "\n")
+    write_file(path, json.dumps(chosen, indent=2) + "\n")
 
 
 def _report_failure_round(result: LaunchResult, scenario, last: dict[str, int] | None) -> None:
@@ -410,7 +420,11 @@ def _report_first_stopped(result: LaunchResult, scenario, last: dict[str, int] |
 def parse_only(text: str, m: int) -> tuple[str, ...]:
     """``leader,recorder`` / ``agents:1-4`` / ``agent_3,agents:5-6`` -> node names."""
     names: list[str] = []
-    for part in filter(None, (p.strip() for p in text.split(","))):
+    parts = [p.strip() for p in str(text).split(",")]
+    if "" in parts:
+        raise ConfigError("--only", "", f"{quote(text)} holds an empty name",
+                          "a comma list of leader, recorder, agent_<i>, agents:<i>-<j>")
+    for part in parts:
         if part in ("leader", "recorder"):
             names.append(part)
         elif part.startswith("agents:") or part.startswith("agent_"):
@@ -429,6 +443,10 @@ def parse_only(text: str, m: int) -> tuple[str, ...]:
                               "a comma list of leader, recorder, agent_<i>, agents:<i>-<j>")
     if not names:
         raise ConfigError("--only", "", "selects no node", "leader, recorder, agents:1-4")
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ConfigError("--only", "", f"names {', '.join(twice)} more than once",
+                          "each node once: leader, recorder, agent_3, agents:1-4")
     return tuple(names)
 
 
@@ -500,8 +518,8 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
         failed = sup.failed()
         if failed:
             name, code = failed[0]
-            print(f"error: {name} failed (exit code {code}): {_last_error(sup, name)}",
-                  file=sys.stderr, flush=True)
+            print(f"error: {failure_line(name, code, sup.output(name))}", file=sys.stderr,
+                  flush=True)
             return 1, failed
         running = sup.running()
         if not running:

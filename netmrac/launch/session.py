@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from netmrac.base.write import write_text_replacing
+from netmrac.base.files import write_file
 from netmrac.launch.run import LaunchOptions, LaunchResult, launch
 from netmrac.launch.summary import RunSummary, run_summary
 from netmrac.sim.report import describe, norms_table
@@ -55,9 +55,9 @@ def launch_and_keep(scenario, opts: LaunchOptions) -> LaunchOutcome:
     traj = None if summary.run is None else summary.run.trajectory
     if traj is not None:
         traj.meta["run_dir"] = str(result.run_dir)
-    write_text_replacing(result.run_dir / SUMMARY_JSON,
-                         json.dumps(_finite(record), indent=2) + "\n", "--out")
-    write_text_replacing(result.run_dir / SUMMARY_MD, summary_markdown(record, summary), "--out")
+    write_file(result.run_dir / SUMMARY_JSON, json.dumps(_finite(record), indent=2) + "\n",
+               option="--out")
+    write_file(result.run_dir / SUMMARY_MD, summary_markdown(record, summary), option="--out")
     return LaunchOutcome(result, summary, record)
 
 

@@ -58,7 +58,7 @@ def apply_settings(scenario, settings: Iterable[str]):
         if top not in TOP_KEYS:
             raise ConfigError(option, str(top), "is not a scenario section",
                               ", ".join(k for k in TOP_KEYS if k != "graph"))
-        data[top] = _plain(_with_value(data.get(top), path, 1, value, option))
+        data[top] = _plain(_with_value(data.get(top), path, 1, value, option), option)
         keys.append((".".join(map(str, path)), option))
     try:
         return scenario._rebuilt(data, how=CHANGED_WITH_SET)

@@ -55,10 +55,11 @@ def to_csv(traj, path: str | os.PathLike[str] | None = None) -> str | Path:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(list(cols))
-    np.savetxt(buf, np.column_stack(list(cols.values())), fmt="%.17g", delimiter=",")
+    for row in np.column_stack(list(cols.values())).tolist():
+        buf.write(",".join(map(repr, row)) + "\n")     # repr: the shortest exact float text
     text = buf.getvalue()
     if path is None:
         return text
-    from netmrac.base.write import write_text_replacing
+    from netmrac.base.files import write_file
 
-    return write_text_replacing(Path(path), text, "Trajectory.to_csv")
+    return write_file(Path(path), text, option="Trajectory.to_csv")

@@ -48,7 +48,9 @@ def simulate(scenario, progress=None) -> Trajectory:
     """Simulate ``scenario`` in process; raise RunError naming agent and time on divergence.
 
     ``progress(done, total)`` (rounds), if given, is called every few hundred rounds."""
-    tm = scenario.timing
+    from netmrac.model.scenario import require_scenario
+
+    tm = require_scenario(scenario, "simulate").timing
     fs = FollowerSet([follower_params(a) for a in scenario.agents], controller_params(scenario))
     W = scenario.graph.adjacency
     a_l = scenario.graph.leader_weights
