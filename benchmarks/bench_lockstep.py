@@ -22,8 +22,8 @@ Usage:  benchmarks/bench_lockstep.py --m 13 --rounds 3000 [--variant C] [overrid
 
 The study's prototype nodes (leader, ring of agents, sharded recorder) stay here; what the
 runtime adopted comes from the runtime itself: the raw codec is :mod:`netmrac.wire.codec`, the
-``waitset`` dispatch :func:`netmrac.wire.waitloop.spin_until`, the matching check
-:mod:`netmrac.wire.node_tools`, the domain and environment (Fast DDS profile, logs)
+``waitset`` dispatch :func:`netmrac.node.waitloop.spin_until`, the matching check
+:mod:`netmrac.node`, the domain and environment (Fast DDS profile, logs)
 :mod:`netmrac.launch`. Kept as prototypes are only the designs the runtime did not take:
 typed messages, rclpy's executors, y and state on one topic, recorder shards.
 """
@@ -180,7 +180,7 @@ class Loop:
             return now - last_t > idle_timeout
 
         if self.a.exec == 'waitset':
-            from netmrac.wire.waitloop import spin_until
+            from netmrac.node.waitloop import spin_until
             stall = []
 
             def finished():
@@ -209,7 +209,7 @@ class Loop:
 
 def wait_matched(pubs, subs, timeout):
     """pubs: (publisher, expected subscribers); subs: subscriptions. Poll, no fixed sleep."""
-    from netmrac.wire.node_tools import matched, missing_matches
+    from netmrac.node.guard import matched, missing_matches
     t0 = time.monotonic()
     while not matched(pubs, subs):
         if time.monotonic() - t0 > timeout:

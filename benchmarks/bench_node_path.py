@@ -6,13 +6,13 @@ ROS domain, nothing subscribed) and feeds it round after round the bytes its sub
 would take: the leader's blocks and the two neighbours' y samples. Prints the CPU time, per round:
 
 * ``core.step`` alone (the mathematics: Eqs. 13-22 and one RK4 step), the generated
-  straight-line core the node uses and the numpy FollowerSet it is generated from, hot and
+  straight-line core the node uses and the numpy AgentSet it is generated from, hot and
   cold (each call after a sweep over 32 MB, as when other processes ran on the core between
   two rounds: in a run with a process per agent every round starts cold);
 * the same round of all 13 agents as one set (a process of ``--group 13``);
 * the node's whole path (guards, inbox, the step, y publish, batches to the recorder) and the
   same path with the step stubbed out;
-* one wake-up of the spin loop's wait set (netmrac.wire.waitloop) with and without the seven
+* one wake-up of the spin loop's wait set (netmrac.node.waitloop) with and without the seven
   parameter services of a node.
 
 A sync run costs several times this per agent and round (docs/performance.md): the rest is
@@ -161,7 +161,7 @@ def main() -> int:
             rclpy.shutdown()
     rows = [("core.step, straight line (the node's)", step_us),
             ("  with cold caches (after a 32 MB sweep)", cold_step_us),
-            ("core.step, numpy FollowerSet (the reference)", numpy_us),
+            ("core.step, numpy AgentSet (the reference)", numpy_us),
             ("  with cold caches (after a 32 MB sweep)", cold_numpy_us),
             ("straight-line step, all 13 agents of a process", group_us),
             ("  per agent", group_us / 13),

@@ -1,12 +1,12 @@
-"""What a follower's round is built from: its controller and plant as FollowerSet takes
+"""What a follower's round is built from: its controller and plant as AgentSet takes
 them, and the fields of its state sample.
 
 The ROS nodes step their agents with the cores of :mod:`netmrac.agent.rounds`; the in-process
-network simulation uses the same :class:`~netmrac.agent.dynamics.FollowerSet` for all agents.
+network simulation uses the same :class:`~netmrac.agent.dynamics.AgentSet` for all agents.
 """
 from __future__ import annotations
 
-from netmrac.agent.dynamics import ControllerParams, FollowerParams
+from netmrac.agent.dynamics import ControllerParams
 
 
 def controller_params(scenario) -> ControllerParams:
@@ -16,12 +16,6 @@ def controller_params(scenario) -> ControllerParams:
                             filter_input=scenario.filter_input, tuner=t.kind, gamma=t.gamma,
                             beta=t.beta, mu=t.mu, error_form=scenario.error_form,
                             norm_scope=scenario.norm_scope, bias=scenario.bias)
-
-
-def follower_params(spec) -> FollowerParams:
-    """What the simulator knows of agent ``spec`` (a :class:`~netmrac.model.scenario.AgentSpec`)."""
-    return FollowerParams(plant=spec.plant, x0=spec.x0, input_disturbance=spec.input_disturbance,
-                          output_disturbance=spec.output_disturbance, theta0=spec.theta0)
 
 
 def sample_names(p: int, has_xi: bool) -> list[str]:

@@ -38,7 +38,7 @@ class RoundConstantMap:
 
     With y = Cy q + cy, ref = W y + a_l y_l (Eq. 3) and out = W^T (y - ref) (Laplacian form,
     Eq. 22), the constants c0 + Kh [r; ref; out] of
-    :meth:`~netmrac.agent.dynamics.FollowerSet.round_constants` are affine in the state.
+    :meth:`~netmrac.agent.dynamics.AgentSet.round_constants` are affine in the state.
     ``M`` is sparse (it grows with the set).
     """
 
@@ -52,7 +52,7 @@ class RoundConstantMap:
 
 
 def round_constant_map(fs, weights, leader_weights, laplacian: bool) -> RoundConstantMap:
-    """The :class:`RoundConstantMap` of the FollowerSet ``fs`` whose agents hear each other
+    """The :class:`RoundConstantMap` of the AgentSet ``fs`` whose agents hear each other
     with ``weights`` (A_m, dense or sparse) and the leader with ``leader_weights``; built by
     applying the functions above to the affine parts of y."""
     W = sp.csr_array(weights)

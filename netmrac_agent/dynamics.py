@@ -1,6 +1,6 @@
-"""Closed-loop dynamics of a set of followers, compiled once into a few matrix products.
+"""Closed-loop dynamics of a set of agents, compiled once into a few matrix products.
 
-This is the one implementation of the follower equations. A ROS node compiles the set {i}
+This is the one implementation of the agents' equations. A ROS node compiles the set {i}
 (its own agent); the in-process network simulation compiles all m agents. Within a
 communication round the neighbour information is held (zero-order hold), so for a round the
 set evolves autonomously:
@@ -62,26 +62,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from netmrac.agent.filters import filter_matrices
-from netmrac.model.transfer import TransferFunction, controllable_canonical
+from netmrac.model.scenario import AgentSpec
+from netmrac.model.transfer import controllable_canonical
 from netmrac.agent.tuners import TUNER_RATES, uses_norm, uses_xi
 
 SPARSE_ABOVE = 300   # plant+filter states beyond which sparse products beat dense ones
-
-
-@dataclass(frozen=True, kw_only=True)
-class FollowerParams:
-    """What the simulator knows about one follower (the controller only uses sign(k_p))."""
-
-    plant: TransferFunction
-    x0: Sequence[float]
-    input_disturbance: float
-    output_disturbance: float
-    theta0: Sequence[float]
-
-    @property
-    def kp_sign(self) -> float:
-        """sign(k_p) (Assumption 1)."""
-        return self.plant.kp_sign
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -99,22 +84,23 @@ class ControllerParams:
     bias: bool
 
 
-class FollowerSet:
-    """Compiled dynamics of ``len(followers)`` agents sharing one controller design.
+class AgentSet:
+    """Compiled dynamics of the ``agents`` (their scenario specs: plant, x0, disturbances,
+    theta0; netmrac.model.scenario.AgentSpec) sharing one controller design ``ctrl``.
 
     Held inputs are passed per round as arrays ``r`` (scalar), ``ref`` (n_agents) and ``out``
     (n_agents; used only with the Laplacian error form).
     """
 
-    def __init__(self, followers: Sequence[FollowerParams], ctrl: ControllerParams):
+    def __init__(self, agents: Sequence[AgentSpec], ctrl: ControllerParams):
         self.ctrl = ctrl
-        self.count = len(followers)
+        self.count = len(agents)
         Lam, vartheta = filter_matrices(list(ctrl.filter_poles))
         nf = Lam.shape[0]
-        orders = [f.plant.order for f in followers]
+        orders = [f.plant.order for f in agents]
         self.order = orders[0]
         if any(o != self.order for o in orders):
-            raise ValueError("a FollowerSet needs plants of one order")
+            raise ValueError("a AgentSet needs plants of one order")
         n, count = self.order, self.count
         self.local_size = n + 2 * nf                         # x, z, w per agent
         self.p = 2 * n + int(ctrl.bias)                      # regressor size (Eq. 16a)
@@ -131,7 +117,7 @@ class FollowerSet:
         cy = np.zeros(count)
         q0 = np.zeros(self.nq)
         lap = 1.0 if ctrl.error_form == "laplacian" else 0.0
-        for a, f in enumerate(followers):
+        for a, f in enumerate(agents):
             A, B, C = controllable_canonical(f.plant)
             xs = a * self.local_size                         # column of x_a
             zs, ws = xs + n, xs + n + nf
@@ -233,7 +219,7 @@ class FollowerSet:
             st = self._steppers[dt] = RK4Stepper(self, dt)
         return st
 
-    def advance(self, q: np.ndarray, c: np.ndarray, dt: float, steps: int) -> np.ndarray:
+    def integrate(self, q: np.ndarray, c: np.ndarray, dt: float, steps: int) -> np.ndarray:
         """``steps`` classical RK4 steps of size dt with the round's held inputs."""
         st = self.stepper(dt)
         st.load(q)

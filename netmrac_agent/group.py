@@ -1,4 +1,4 @@
-"""Several followers of one process, advanced as one :class:`FollowerSet` per round.
+"""Several followers of one process, advanced as one :class:`AgentSet` per round.
 
 A process that hosts a group G of agents (``netmrac agent --agents 1-13``) knows the outputs
 of all of them, so within the group the coupling needs no network: a round of G takes r(t_k),
@@ -15,7 +15,7 @@ import numpy as np
 
 from netmrac.agent.core import sample_names
 from netmrac.agent.coupling import neighbour_reference, out_neighbour_term
-from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.dynamics import AgentSet
 from netmrac.agent.straight_line import GroupLayout
 from netmrac.model.defaults import DIVERGENCE_BOUND
 
@@ -23,7 +23,7 @@ from netmrac.model.defaults import DIVERGENCE_BOUND
 
 class GroupCore:
     """Plants, filters and tuners of the agents ``configs`` (one process), stepped together
-    with the numpy FollowerSet: the reference form of a group's round
+    with the numpy AgentSet: the reference form of a group's round
     (:class:`netmrac.agent.rounds.RoundCore`; nodes use the generated
     :class:`~netmrac.agent.straight_line.StraightLineCore`, held equal to this one).
 
@@ -50,7 +50,7 @@ class GroupCore:
         self.laplacian = lay.laplacian
         self.weights, self.weights_into = lay.weights, lay.weights_into
         self.leader_weights = lay.leader_weights
-        self.set = FollowerSet([c.follower for c in configs], first.ctrl)
+        self.set = AgentSet([c.spec for c in configs], first.ctrl)
         self.dt, self.substeps = first.dt, first.substeps
         G = len(self.ids)
         self.names = sample_names(self.set.p, self.set.has_xi)

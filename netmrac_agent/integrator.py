@@ -1,4 +1,4 @@
-"""Classical RK4 of a :class:`~netmrac.agent.dynamics.FollowerSet`, in preallocated buffers.
+"""Classical RK4 of a :class:`~netmrac.agent.dynamics.AgentSet`, in preallocated buffers.
 
 The set's rate ``f(q)`` (the module docstring of :mod:`netmrac.agent.dynamics`) is evaluated
 scaled by the stage factor dt/2 (:class:`ScaledRate`), so that a stage is one evaluation and
@@ -58,7 +58,7 @@ class ScaledRate:
         self.beta = np.array(scale * fs.ctrl.beta)   # 0-d: the cheapest operand of a ufunc
 
     def set_constants(self, c: np.ndarray) -> None:
-        """Take the round constants ``c`` of :meth:`FollowerSet.round_constants`."""
+        """Take the round constants ``c`` of :meth:`AgentSet.round_constants`."""
         np.multiply(c, self.row_scale, self.constants)
 
     def bind(self, mem: np.ndarray, out: np.ndarray):
@@ -117,7 +117,7 @@ class ScaledRate:
 
 
 class RK4Stepper:
-    """Classical RK4 with step dt of a :class:`FollowerSet`, in preallocated buffers.
+    """Classical RK4 with step dt of a :class:`AgentSet`, in preallocated buffers.
 
     With a_j = (dt/2) f(stage j): stages q, q + a1, q + a2, q + 2 a3, and
     q' = q + (a1 + 2 a2 + 2 a3 + a4) / 3. The state lives in :attr:`q` (a view, updated in

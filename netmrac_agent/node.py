@@ -14,7 +14,7 @@ Realtime mode: a wall-clock timer at 1/Delta, aligned to the round boundaries, t
 latest value of each input (hold; r and y_l of round k come ahead in the leader's blocks) and
 records how old it was (``age_<j>``) and how many deadlines were missed. Once the ticks run,
 the inputs do not wake the node: the spin loop takes them when the node's timer fires, just
-before the tick (netmrac.wire.waitloop.PASSIVE), and the coupling topics are best effort
+before the tick (netmrac.node.waitloop.PASSIVE), and the coupling topics are best effort
 (netmrac.wire.qos.coupling_qos).
 Both modes send the round-k state samples to the recorder in batches (/agent_<i>/batch,
 netmrac.wire.batch) and publish /agent_<i>/state per round only while a live tool subscribes.
@@ -25,7 +25,7 @@ import sys
 import time
 from typing import Sequence
 
-import netmrac.wire.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
+import netmrac.node.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, String
@@ -37,13 +37,17 @@ from netmrac.wire import (LEADER_BLOCK, READY, START, agent_batch, agent_e,
                           agent_node, agent_state, agent_y)
 from netmrac.wire.batch import BatchCodec, batch_end, batch_rounds
 from netmrac.wire.codec import HEADER_BYTES, SampleCodec, stamp_ns
-from netmrac.wire.node_tools import (SIM_TIME_REFUSED, InputGuard, NodeFailure, ParamDoc,
-                                     check_ros_args, describe_parameters, matched,
-                                     missing_matches, parameters_of, run_nodes, say,
-                                     steady_timer, take_realtime_priority, wait_acked)
+from netmrac.base.errors import NodeFailure
+from netmrac.node.console import say
+from netmrac.node.guard import InputGuard, matched, missing_matches
+from netmrac.node.parameters import (SIM_TIME_REFUSED, ParamDoc, check_ros_args,
+                                     describe_parameters, parameters_of)
+from netmrac.node.process import run_nodes, wait_acked
+from netmrac.node.realtime import take_realtime_priority
+from netmrac.node.waitloop import steady_timer
 from netmrac.wire.qos import coupling_qos, data_qos, latched_qos
 from netmrac.wire.timeline import delta_ns, round_of_stamp, stamp_of_round
-from netmrac.wire.waitloop import PASSIVE, entities_changed
+from netmrac.node.waitloop import PASSIVE, entities_changed
 
 from netmrac.agent.core import sample_names
 from netmrac.agent.impairments import agent_links
@@ -136,7 +140,7 @@ class AgentNode(Node):
         qos = data_qos(cfg.window)
         self.coupling_qos = coupling_qos(cfg.window, cfg.mode)   # y and e: best effort in realtime
         name = self.get_name()
-        n = cfg.follower.plant.order
+        n = cfg.spec.plant.order
         p = 2 * n + int(cfg.ctrl.bias)
         fields = sample_names(p, cfg.ctrl.tuner != "gradient")
         if self.realtime:

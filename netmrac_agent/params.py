@@ -30,7 +30,7 @@ from netmrac.model.defaults import (DEFAULT_TIMEOUT, DEFAULT_WINDOW, ERROR_FORMS
 from netmrac.model.impairments import Impairments
 from netmrac.graph.graph import MAX_AGENTS
 from netmrac.model.params import ParamReader
-from netmrac.model.scenario import parse_impairments
+from netmrac.model.scenario import AgentSpec, parse_impairments
 from netmrac.model.validate import (check_timeout, check_window,
                                     TimedConfig, Timing, check_bool, check_filter_order,
                                     check_filter_poles,
@@ -38,7 +38,7 @@ from netmrac.model.validate import (check_timeout, check_window,
                                     check_signal, check_timing, check_transfer_function,
                                     check_tuner, check_weights)
 
-from netmrac.agent.dynamics import ControllerParams, FollowerParams
+from netmrac.agent.dynamics import ControllerParams
 
 
 # ROS params files cannot hold an empty array: these lists are left out when empty.
@@ -61,8 +61,9 @@ class AgentConfig(TimedConfig):
         w_il (0 when the agent does not hear the leader).
     out_weights : dict of int to float
         w_ki of every agent k that hears this one (used with ``error: laplacian``).
-    follower : FollowerParams
-        The simulated plant, disturbances and initial gains.
+    spec : AgentSpec
+        The simulated plant, its initial state, the disturbances and the initial gains (the
+        scenario's agent spec; theta_star is not known to a node: None).
     ctrl : ControllerParams
         Filters, tuner and error form.
     timing : Timing
@@ -83,7 +84,7 @@ class AgentConfig(TimedConfig):
     in_weights: dict[int, float]
     leader_weight: float
     out_weights: dict[int, float]
-    follower: FollowerParams
+    spec: AgentSpec
     ctrl: ControllerParams
     timing: Timing
     window: int
@@ -182,8 +183,8 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
                             error_form=choice("adaptation.error", ERROR_FORMS),
                             norm_scope="agent", bias=bias)
     theta0 = check_gains(items("initial.theta"), plant.order, bias, source, "initial.theta")
-    follower = FollowerParams(
-        plant=plant, x0=x0, theta0=theta0,
+    spec = AgentSpec(
+        id=agent_id, plant=plant, x0=tuple(x0), theta0=tuple(theta0), theta_star=None,
         input_disturbance=check_signal(get("disturbance.input"), source, "disturbance.input"),
         output_disturbance=check_signal(get("disturbance.output"), source, "disturbance.output"))
     timing = check_timing(get("timing.dt"), get("timing.delta"), source=source,
@@ -192,7 +193,7 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
     check_rk4_step(poles, timing.dt, source, "filter.poles")
     return AgentConfig(agent_id=agent_id, m=m, mode=choice("mode", MODES),
                        in_weights=in_weights, leader_weight=leader_w, out_weights=out_weights,
-                       follower=follower, ctrl=ctrl, timing=timing,
+                       spec=spec, ctrl=ctrl, timing=timing,
                        window=check_window(integer("sync.window", 1), source, "sync.window"),
                        timeout=check_timeout(get("sync.timeout"), source, "sync.timeout"),
                        impairments=_impairments(params.get("impairments", "none"), source,

@@ -9,7 +9,7 @@ back what goes out: y_i and e_i to their listeners, the round samples to the rec
 
 Cores implement :class:`RoundCore`: :class:`netmrac.agent.straight_line.StraightLineCore`
 (the generated straight-line round, used by nodes) and :class:`netmrac.agent.group.GroupCore`
-(the numpy form of the same FollowerSet, the reference it is tested against).
+(the numpy form of the same AgentSet, the reference it is tested against).
 
 **Sync**: round k is taken once r(t_k), y_l(t_k) and every remote y_j(t_k) are in (and, with
 the Laplacian error form, after e_i(t_k) went out, every remote e_k(t_k)); then y(t_{k+1})
@@ -82,7 +82,7 @@ def make_core(configs: Sequence) -> RoundCore:
 
 
 def _state_count(cfg) -> int:
-    n, nf = cfg.follower.plant.order, len(cfg.ctrl.filter_poles)
+    n, nf = cfg.spec.plant.order, len(cfg.ctrl.filter_poles)
     p = 2 * n + int(cfg.ctrl.bias)
     return n + 2 * nf + p * (1 if cfg.ctrl.tuner == "gradient" else 2)
 

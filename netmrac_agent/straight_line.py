@@ -1,9 +1,9 @@
-"""A group's round as straight-line Python, generated once from its FollowerSet's matrices.
+"""A group's round as straight-line Python, generated once from its AgentSet's matrices.
 
-:class:`~netmrac.agent.dynamics.FollowerSet` evaluates a round with about 40 numpy calls on
+:class:`~netmrac.agent.dynamics.AgentSet` evaluates a round with about 40 numpy calls on
 arrays of 4-12 numbers, and each call costs its dispatch (0.5-1 us) whatever it computes. A
 node's round is that small. :func:`round_source` emits the *same* linear map as Python source
-instead -- every coefficient read from the FollowerSet (``K``, ``c_0``, ``K_h``, ``B_S``,
+instead -- every coefficient read from the AgentSet (``K``, ``c_0``, ``K_h``, ``B_S``,
 ``C_y``, ``U``, beta and the tuner) and from the group's weights (Eq. 3, Eq. 22), inlined as
 a literal, zero entries dropped -- and compiles it once. Nothing here derives an equation:
 the arithmetic follows :class:`~netmrac.agent.integrator.RK4Stepper`'s scaled stages term by
@@ -11,7 +11,7 @@ term (the same products, in the same order where numpy's is known), so the two a
 rounding; ``tests/netmrac_agent/test_straight_line.py`` holds them to 1e-13 over long random
 runs for every tuner, error form, normalisation and bias.
 
-The generated functions work on the state as a list of Python floats (``q``, in FollowerSet
+The generated functions work on the state as a list of Python floats (``q``, in AgentSet
 order) and return plain floats, so the round of a node never touches numpy.
 """
 from __future__ import annotations
@@ -22,7 +22,7 @@ from typing import Sequence
 
 import numpy as np
 
-from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.dynamics import AgentSet
 from netmrac.agent.integrator import RK4_WEIGHTS
 from netmrac.model.defaults import DIVERGENCE_BOUND
 
@@ -33,7 +33,7 @@ to build and no slower per state)."""
 
 @dataclass(frozen=True)
 class GroupLayout:
-    """What a group of agents (one process) needs besides its FollowerSet: who it hears.
+    """What a group of agents (one process) needs besides its AgentSet: who it hears.
 
     Attributes
     ----------
@@ -144,9 +144,9 @@ def _is_literal(text: str) -> bool:
 
 
 class _Program:
-    """The pieces of a group's round, in FollowerSet's terms, for the emitters below."""
+    """The pieces of a group's round, in AgentSet's terms, for the emitters below."""
 
-    def __init__(self, fs: FollowerSet, layout: GroupLayout, dt: float):
+    def __init__(self, fs: AgentSet, layout: GroupLayout, dt: float):
         self.fs, self.layout = fs, layout
         h = 0.5 * dt                      # RK4Stepper's stage factor: a_j = (dt/2) f(stage j)
         self.row_scale = np.full(fs.rows, h)
@@ -275,7 +275,7 @@ class _Program:
         em.assign_state(q, new)
 
 
-def round_source(fs: FollowerSet, layout: GroupLayout, dt: float, substeps: int) -> str:
+def round_source(fs: AgentSet, layout: GroupLayout, dt: float, substeps: int) -> str:
     """Python source of ``outputs(q)``, ``errors(q, yl, yr)`` and
     ``step(q, r, yl, yr, er, advance) -> (rows, finite, y)`` for the group's round.
 
@@ -362,7 +362,7 @@ class StraightLineCore:
         self.layout = lay = GroupLayout.of(configs)
         self.ids, self.remote_y, self.remote_e = lay.ids, lay.remote_y, lay.remote_e
         self.laplacian = lay.laplacian
-        self.set = fs = FollowerSet([c.follower for c in configs], first.ctrl)
+        self.set = fs = AgentSet([c.spec for c in configs], first.ctrl)
         self.dt, self.substeps = first.dt, first.substeps
         self.names = sample_names(fs.p, fs.has_xi)
         self.source = round_source(fs, lay, self.dt, self.substeps)

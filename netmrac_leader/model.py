@@ -43,7 +43,7 @@ class LeaderModel:
         return (np.outer(r[:-1], self.G0) + np.outer(r_half, self.G1)
                 + np.outer(r[1:], self.G2))
 
-    def advance(self, steps: int, *, record_every: int = 0) -> np.ndarray | None:
+    def integrate(self, steps: int, *, record_every: int = 0) -> np.ndarray | None:
         """Advance ``steps`` RK4 steps of size dt (r evaluated at the stage times).
 
         With ``record_every = k`` returns y_l before the run and after every k steps.
@@ -69,7 +69,7 @@ class LeaderModel:
         run's final round); the same steps as :meth:`advance` a round at a time.
         """
         steps = (rounds if past_last else rounds - 1) * substeps
-        return self.advance(steps, record_every=substeps)[:rounds]
+        return self.integrate(steps, record_every=substeps)[:rounds]
 
     def stage_outputs(self, steps: int) -> np.ndarray:
         """y_l at the four RK4 stages (t, t + h/2, t + h/2, t + h) of the next ``steps`` steps.

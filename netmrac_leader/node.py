@@ -16,7 +16,7 @@ import time
 
 import numpy as np
 
-import netmrac.wire.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
+import netmrac.node.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
@@ -26,9 +26,12 @@ from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import CLOCK, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY, START
 from netmrac.wire.batch import BatchCodec, ClockCodec, batch_end, batch_rounds
 from netmrac.wire.codec import SampleCodec
-from netmrac.wire.node_tools import (SIM_TIME_REFUSED, NodeFailure, ParamDoc,
-                                     describe_parameters, matched, missing_matches,
-                                     parameters_of, run_nodes, say, steady_timer, wait_acked)
+from netmrac.base.errors import NodeFailure
+from netmrac.node.console import say
+from netmrac.node.guard import matched, missing_matches
+from netmrac.node.parameters import SIM_TIME_REFUSED, ParamDoc, describe_parameters, parameters_of
+from netmrac.node.process import run_nodes, wait_acked
+from netmrac.node.waitloop import steady_timer
 from netmrac.wire.qos import data_qos, latched_qos
 from netmrac.wire.timeline import delta_ns, stamp_of_round
 

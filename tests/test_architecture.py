@@ -20,7 +20,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "netmrac"
 
-LAYERS = ["base", "graph", "model", "wire", ("agent", "leader"), "sim", "bag", "analysis",
+LAYERS = ["base", "graph", "model", "wire", "node", ("agent", "leader"), "sim", "bag", "analysis",
           "launch", "paper", "cli"]
 RANK = {name: rank for rank, entry in enumerate(LAYERS)
         for name in (entry if isinstance(entry, tuple) else (entry,))}

@@ -1,7 +1,7 @@
 """The rclpy twin of floor_agent.c: the same coupling exchange through netmrac's own shell.
 
 One agent per process: raw JointState publisher /agent_<i>/y, raw subscriptions to the
-in-neighbours' y, netmrac's wait-set loop (netmrac.wire.waitloop.spin_until) and codec (the
+in-neighbours' y, netmrac's wait-set loop (netmrac.node.waitloop.spin_until) and codec (the
 round travels in header.stamp.sec). No mathematics unless --work-us asks for a busy spin.
 Same stdin/stdout protocol as floor_agent.c (READY, GO, DONE cpu wall -1, STOP).
 
@@ -18,7 +18,7 @@ from sensor_msgs.msg import JointState
 
 from netmrac.wire.codec import SampleCodec, stamp_ns
 from netmrac.wire.qos import data_qos
-from netmrac.wire.waitloop import spin_until
+from netmrac.node.waitloop import spin_until
 
 
 def main() -> int:

@@ -25,7 +25,7 @@ import time
 from pathlib import Path
 
 import numpy as np
-import netmrac.wire.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
+import netmrac.node.preflight  # noqa: F401,I001 - the ROS environment, before rclpy loads
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Int64, String
@@ -41,9 +41,12 @@ from netmrac.wire import (CLOCK, JOINT_STATE, LEADER_BLOCK, LEADER_R, LEADER_Y, 
 from netmrac.wire.batch import ClockCodec, read_batch
 from netmrac.wire.codec import SampleCodec
 from netmrac.wire.timeline import delta_ns, round_of_stamp, stamp_of_round
-from netmrac.wire.node_tools import (SIM_TIME_REFUSED, NodeFailure, ParamDoc,
-                                     describe_parameters, end_reason, matched, parameters_of,
-                                     run_nodes, say, steady_timer, wait_acked)
+from netmrac.base.errors import NodeFailure
+from netmrac.node.console import say
+from netmrac.node.guard import matched
+from netmrac.node.parameters import SIM_TIME_REFUSED, ParamDoc, describe_parameters, parameters_of
+from netmrac.node.process import end_reason, run_nodes, wait_acked
+from netmrac.node.waitloop import steady_timer
 from netmrac.wire.qos import coupling_qos, data_qos, latched_qos
 
 from netmrac.bag.end_record import write_end_record

@@ -11,7 +11,7 @@ import time
 from importlib import metadata as _package_metadata
 from pathlib import Path
 from types import TracebackType
-from typing import Literal
+from typing import Literal, Sequence
 
 import numpy as np
 import yaml

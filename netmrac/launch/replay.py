@@ -423,7 +423,7 @@ class Player:
 
     def wait_acked(self, timeout_s: float = ACK_TIMEOUT) -> None:
         """Let reliable subscribers acknowledge the last messages before the process ends."""
-        from netmrac.wire.node_tools import wait_acked
+        from netmrac.node.process import wait_acked
 
         wait_acked(self.all_publishers(), timeout_s)
 
@@ -522,7 +522,7 @@ def check_replay_options(args) -> None:
             raise ConfigError("--domain-id", "", f"is {args.domain_id}", f"an integer in "
                               f"0..{top} (Fast DDS's port formula, as for netmrac launch)")
     else:                   # the player joins the environment's domain: check it the same way
-        from netmrac.wire.environment import check_ros_environment
+        from netmrac.node.environment import check_ros_environment
 
         check_ros_environment(max_domain_id=top)
 

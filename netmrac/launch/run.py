@@ -18,8 +18,9 @@ from netmrac.base.errors import ConfigError, RunError, quote
 from netmrac.base.files import check_output_dir, create_new_file, make_dir, write_file
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
-from netmrac.wire.node_tools import (CREATED_LINE, EXIT_GRACE, FINISHED_LINE, MAX_RT_PRIORITY,
-                                     RT_PRIORITY_VARIABLE)
+from netmrac.node.console import CREATED_LINE, FINISHED_LINE
+from netmrac.node.process import EXIT_GRACE
+from netmrac.node.realtime import MAX_RT_PRIORITY, RT_PRIORITY_VARIABLE
 from netmrac.wire.timeline import delta_ns, round_of_stamp
 
 from netmrac.launch.domains import max_domain_id, reserve_domain

@@ -15,7 +15,7 @@ Stopping escalates SIGINT -> SIGTERM -> SIGKILL and reaps every child. Processes
 left behind: an ``atexit`` hook SIGKILLs what is still running when the launcher exits, and
 every child is started with ``NETMRAC_LAUNCHER_PID`` so that a netmrac node asks the kernel
 for SIGHUP when the launcher dies (even by SIGKILL; see
-:func:`netmrac.wire.node_tools.watch_launcher`) and stops itself cleanly.
+:func:`netmrac.node.process.watch_launcher`) and stops itself cleanly.
 
 A second stop request ("kill now", the second Ctrl-C) SIGKILLs every child except the
 ``spared`` ones (the recorder), which still get their clean stop so that the bag is finalised;
@@ -43,7 +43,7 @@ from typing import IO, TextIO
 
 from netmrac.base.errors import RunError
 from netmrac.base.files import make_dir, open_output
-from netmrac.wire.node_tools import LAUNCHER_PID_VARIABLE
+from netmrac.node.process import LAUNCHER_PID_VARIABLE
 
 DEFAULT_READY_TIMEOUT = 20.0
 """Seconds a child with a ``ready_line`` gets to print it when no ``ready_timeout`` is given."""

@@ -2,7 +2,7 @@
 
 :func:`simulate_batch` gives, per scenario, what :func:`netmrac.sim.network.simulate` gives
 (to ~1e-12 relative), at a fraction of the cost: scenarios that share a controller design,
-reference, leader and timing are stacked into ONE :class:`~netmrac.agent.dynamics.FollowerSet`
+reference, leader and timing are stacked into ONE :class:`~netmrac.agent.dynamics.AgentSet`
 (the one implementation of the follower equations), coupled through the block-diagonal
 adjacency of their graphs (Eq. 3) and advanced round by round together. Different designs
 (e.g. the three tuners of Table T2) form separate groups.
@@ -23,9 +23,9 @@ from typing import Any, Callable, Sequence
 import numpy as np
 import scipy.sparse as sp
 
-from netmrac.agent.core import controller_params, follower_params
+from netmrac.agent.core import controller_params
 from netmrac.agent.coupling import neighbour_reference, round_constant_map
-from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.dynamics import AgentSet
 from netmrac.agent.impairments import NetworkLinks, scenario_links
 from netmrac.base.errors import RunError
 
@@ -40,7 +40,7 @@ Progress = Callable[[int, int], None]
 
 
 def group_key(scenario) -> tuple:
-    """Scenarios with equal keys can share one FollowerSet and one leader.
+    """Scenarios with equal keys can share one AgentSet and one leader.
 
     A network-wide normalisation (N sums eta over the whole set) couples the agents of a set,
     so such a scenario is kept alone.
@@ -127,12 +127,12 @@ class _Member:
     scenario: Any
     offset: int
     columns: np.ndarray
-    single: FollowerSet            # the scenario's own set: same layout, for its trajectory
+    single: AgentSet            # the scenario's own set: same layout, for its trajectory
     diverged: RunError | None = None
 
 
 class _Group:
-    """Scenarios of one group key stacked into one FollowerSet with block-diagonal coupling.
+    """Scenarios of one group key stacked into one AgentSet with block-diagonal coupling.
 
     The set's round constants are affine in the state for perfect links (one sparse product
     per round whatever the batch size, :class:`~netmrac.agent.coupling.RoundConstantMap`).
@@ -142,7 +142,7 @@ class _Group:
 
     def __init__(self, scenarios: list):
         ctrl = controller_params(scenarios[0])
-        self.fs = fs = FollowerSet([follower_params(a) for s in scenarios for a in s.agents],
+        self.fs = fs = AgentSet([a for s in scenarios for a in s.agents],
                                    ctrl)
         self.timing = scenarios[0].timing
         self.laplacian = ctrl.error_form == "laplacian"
@@ -157,7 +157,7 @@ class _Group:
         self.members, offset = [], 0
         links = []
         for s in scenarios:
-            single = FollowerSet([follower_params(a) for a in s.agents], ctrl)
+            single = AgentSet(s.agents, ctrl)
             self.members.append(_Member(s, offset, self._columns(offset, s.m), single))
             links += scenario_links(s, offset, fs.count)
             offset += s.m
@@ -172,8 +172,8 @@ class _Group:
         """The set's state after round k."""
         tm = self.timing
         if self.continuous:
-            return self.coupling.advance(q, k * tm.substeps, tm.substeps)
-        return self.fs.advance(q, self._constants(k, q, r, y_l), tm.dt, tm.substeps)
+            return self.coupling.integrate(q, k * tm.substeps, tm.substeps)
+        return self.fs.integrate(q, self._constants(k, q, r, y_l), tm.dt, tm.substeps)
 
     def _advance_alone(self, mb: _Member, k: int, q: np.ndarray, r, y_l) -> np.ndarray:
         """Member ``mb``'s state after round k, integrated without the others."""
@@ -182,9 +182,9 @@ class _Group:
             s = mb.scenario
             alone = ContinuousCoupling(mb.single, s.graph.adjacency, s.graph.leader_weights,
                                        self.laplacian, self._stages, tm)
-            return alone.advance(q[mb.columns], k * tm.substeps, tm.substeps)
+            return alone.integrate(q[mb.columns], k * tm.substeps, tm.substeps)
         c = self._constants(k, q, r, y_l)
-        return mb.single.advance(q[mb.columns], self._single_constants(mb, c), tm.dt,
+        return mb.single.integrate(q[mb.columns], self._single_constants(mb, c), tm.dt,
                                  tm.substeps)
 
     def _columns(self, offset: int, m: int) -> np.ndarray:

@@ -19,7 +19,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from netmrac.agent.coupling import round_constant_map
-from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.dynamics import AgentSet
 from netmrac.agent.integrator import RK4Stepper
 from netmrac.leader.model import LeaderModel
 
@@ -36,11 +36,11 @@ def leader_stages(scenario) -> tuple[np.ndarray, np.ndarray]:
 
 
 class ContinuousCoupling:
-    """Integrates a :class:`FollowerSet` whose agents hear each other continuously.
+    """Integrates a :class:`AgentSet` whose agents hear each other continuously.
 
     Parameters
     ----------
-    fs : FollowerSet
+    fs : AgentSet
         The agents (one scenario's, or a batch stacked block-diagonally).
     weights, leader_weights : array
         A_m of the set (dense or sparse) and diag(A_l) (Eq. 3).
@@ -52,7 +52,7 @@ class ContinuousCoupling:
         dt and the steps per recorded round (Delta / dt).
     """
 
-    def __init__(self, fs: FollowerSet, weights, leader_weights, laplacian: bool, stages,
+    def __init__(self, fs: AgentSet, weights, leader_weights, laplacian: bool, stages,
                  timing):
         self.fs, self.timing = fs, timing
         self.r_stage, self.yl_stage = stages
@@ -86,7 +86,7 @@ class ContinuousCoupling:
         """Write the time-dependent coupling of RK4 stage ``stage`` into the stepper."""
         self._constants[self.rows] = self._block[self._row + stage]
 
-    def advance(self, q: np.ndarray, step_index: int, steps: int) -> np.ndarray:
+    def integrate(self, q: np.ndarray, step_index: int, steps: int) -> np.ndarray:
         """``steps`` RK4 steps from state ``q`` at step ``step_index``; the new state."""
         st = self.stepper
         st.load(q)

@@ -14,13 +14,15 @@ without one nothing of the impairment code runs.
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import scipy.sparse as sp
 
-from netmrac.agent.core import controller_params, follower_params
+from netmrac.agent.core import controller_params
 from netmrac.agent.coupling import (consensus_error, neighbour_reference, out_neighbour_term,
                                     round_constant_map)
-from netmrac.agent.dynamics import FollowerSet
+from netmrac.agent.dynamics import AgentSet
 from netmrac.agent.impairments import NetworkLinks
 from netmrac.base.errors import RunError
 from netmrac.leader.model import LeaderModel
@@ -39,9 +41,38 @@ def leader_outputs(scenario) -> tuple[np.ndarray, np.ndarray]:
     """r(t_k) and y_l(t_k) for every round k = 0..K (the leader depends on nobody)."""
     tm = scenario.timing
     leader = LeaderModel(scenario.leader, scenario.reference, tm.dt)
-    y = leader.advance(tm.rounds * tm.substeps, record_every=tm.substeps)
+    y = leader.integrate(tm.rounds * tm.substeps, record_every=tm.substeps)
     t = np.arange(tm.rounds + 1) * tm.delta
     return scenario.reference(t), y
+
+
+@dataclass(frozen=True)
+class NetworkSetup:
+    """What a simulation loop of one scenario works with, built once (:meth:`of`).
+
+    ``fs`` is the AgentSet of all m agents, ``W`` = A_m and ``W_into`` = A_m^T (Eq. 3,
+    Eq. 22), ``a_l`` the leader weights, ``r`` and ``y_l`` the leader's outputs at every
+    round t_k (k = 0..K).
+    """
+
+    scenario: object
+    fs: AgentSet
+    W: np.ndarray
+    W_into: np.ndarray
+    a_l: np.ndarray
+    r: np.ndarray
+    y_l: np.ndarray
+
+    @classmethod
+    def of(cls, scenario) -> "NetworkSetup":
+        W = scenario.graph.adjacency
+        r, y_l = leader_outputs(scenario)
+        return cls(scenario, AgentSet(scenario.agents, controller_params(scenario)), W, W.T,
+                   scenario.graph.leader_weights, r, y_l)
+
+    @property
+    def laplacian(self) -> bool:
+        return self.scenario.error_form == "laplacian"
 
 
 def simulate(scenario, progress=None) -> Trajectory:
@@ -51,29 +82,22 @@ def simulate(scenario, progress=None) -> Trajectory:
     from netmrac.model.scenario import require_scenario
 
     tm = require_scenario(scenario, "simulate").timing
-    fs = FollowerSet([follower_params(a) for a in scenario.agents], controller_params(scenario))
-    W = scenario.graph.adjacency
-    a_l = scenario.graph.leader_weights
-    W_into = W.T
-    laplacian = scenario.error_form == "laplacian"
-    r, y_l = leader_outputs(scenario)
+    net = NetworkSetup.of(scenario)
     K = tm.rounds
-    Q = np.empty((K + 1, fs.nq))
-    q = fs.q0.copy()
-    zeros = np.zeros(fs.count)
+    Q = np.empty((K + 1, net.fs.nq))
     with np.errstate(all="ignore"):      # a diverging run is reported by _diverged
         if tm.coupling == "continuous":
-            _run_continuous(scenario, fs, Q, q, W, a_l, laplacian, progress)
+            _run_continuous(net, Q, progress)
         else:
-            _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros, progress)
+            _run_rounds(net, Q, progress)
     if not (Q.max() < DIVERGENCE_BOUND and Q.min() > -DIVERGENCE_BOUND):   # NaN fails too
-        _diverged(scenario, fs, Q)
+        _diverged(scenario, net.fs, Q)
     if progress is not None:
         progress(K, K)
-    return trajectory_from_states(scenario, fs, Q, r, y_l)
+    return trajectory_from_states(scenario, net.fs, Q, net.r, net.y_l)
 
 
-def trajectory_from_states(scenario, fs: FollowerSet, Q: np.ndarray, r: np.ndarray,
+def trajectory_from_states(scenario, fs: AgentSet, Q: np.ndarray, r: np.ndarray,
                            y_l: np.ndarray) -> Trajectory:
     """The in-process :class:`Trajectory` of the states ``Q`` (rounds x nq) of ``fs``.
 
@@ -83,41 +107,41 @@ def trajectory_from_states(scenario, fs: FollowerSet, Q: np.ndarray, r: np.ndarr
     return _trajectory(scenario, fs, Q, r, y_l, "inprocess")
 
 
-def _run_rounds(scenario, fs, Q, q, W, W_into, a_l, r, y_l, laplacian, zeros,
-                progress=None) -> None:
+def _run_rounds(net: NetworkSetup, Q, progress=None) -> None:
     """Fill Q with the state at every round; on divergence the rows after it are NaN."""
+    scenario, fs = net.scenario, net.fs
     tm = scenario.timing
-    K, substeps = tm.rounds, tm.substeps
     st = fs.stepper(tm.dt)
-    st.load(q)
-    q, step = st.q, st.step
+    st.load(fs.q0)
+    step, substeps = st.step, tm.substeps
     links = NetworkLinks.for_scenario(scenario) if scenario.impairments != "none" else None
     if links is None or links.empty:
-        constants = _perfect_link_constants(fs, st, W, a_l, laplacian, r, y_l)
+        constants = _perfect_link_constants(net, st)
     else:
-        constants = _impaired_link_constants(fs, st, links, W, W_into, a_l, r, y_l, laplacian,
-                                             zeros)
+        constants = _impaired_link_constants(net, st, links)
 
-    def advance_round(k):
+    def round_of_steps(k):
         constants(k)
         for _ in range(substeps):
             step()
 
-    _record_rounds(Q, q, K, advance_round, progress)
+    _record_rounds(Q, st.q, tm.rounds, round_of_steps, progress)
 
 
-def _run_continuous(scenario, fs, Q, q, W, a_l, laplacian, progress=None) -> None:
+def _run_continuous(net: NetworkSetup, Q, progress=None) -> None:
     """Fill Q with the state every Delta of the network integrated as one ODE."""
+    scenario = net.scenario
     tm = scenario.timing
-    K, substeps = tm.rounds, tm.substeps
-    coupling = ContinuousCoupling(fs, W, a_l, laplacian, leader_stages(scenario), tm)
-    coupling.stepper.load(q)
-    _record_rounds(Q, coupling.stepper.q, K, lambda k: coupling.run(k * substeps, substeps),
-                   progress)
+    substeps = tm.substeps
+    coupling = ContinuousCoupling(net.fs, net.W, net.a_l, net.laplacian,
+                                  leader_stages(scenario), tm)
+    coupling.stepper.load(net.fs.q0)
+    _record_rounds(Q, coupling.stepper.q, tm.rounds,
+                   lambda k: coupling.run(k * substeps, substeps), progress)
 
 
-def _record_rounds(Q, q, rounds, advance_round, progress=None) -> None:
-    """Q[k] = q at every round k = 0..rounds, ``advance_round(k)`` (in place on q) between;
+def _record_rounds(Q, q, rounds, take_round, progress=None) -> None:
+    """Q[k] = q at every round k = 0..rounds, ``take_round(k)`` (in place on q) between;
     checked every CHECK_EVERY rounds, the rows after a diverged one are NaN."""
     for k in range(rounds + 1):
         Q[k] = q
@@ -128,13 +152,14 @@ def _record_rounds(Q, q, rounds, advance_round, progress=None) -> None:
             if progress is not None and k % PROGRESS_EVERY == 0:
                 progress(k, rounds)
         if k < rounds:
-            advance_round(k)
+            take_round(k)
 
 
-def _perfect_link_constants(fs, st, W, a_l, laplacian, r, y_l):
+def _perfect_link_constants(net: NetworkSetup, st):
     """Round k's constants as one product with the state (:class:`RoundConstantMap`), written
     scaled into the stepper; the parts that depend on r and y_l only are made in blocks."""
-    cmap = round_constant_map(fs, W, a_l, laplacian)
+    fs, r, y_l = net.fs, net.r, net.y_l
+    cmap = round_constant_map(fs, net.W, net.a_l, net.laplacian)
     scale = st.row_scale[:, None]
     M = sp.csr_array(cmap.M[:, :fs.ns].multiply(scale))   # y depends on x only
     out, s = st.constants, st.q[:fs.ns]
@@ -161,21 +186,22 @@ def _perfect_link_constants(fs, st, W, a_l, laplacian, r, y_l):
     return constants
 
 
-def _impaired_link_constants(fs, st, links, W, W_into, a_l, r, y_l, laplacian, zeros):
+def _impaired_link_constants(net: NetworkSetup, st, links):
     """Round k's constants from what the agents hear through their lossy, delayed links."""
-    q = st.q
+    fs, q, W, a_l, r, y_l = net.fs, st.q, net.W, net.a_l, net.r, net.y_l
+    zeros = np.zeros(fs.count)
 
     def constants(k):
         y = fs.outputs(q)
         ref = neighbour_reference(W, y, a_l, y_l[k]) + links.reference_deviation(k, y, y_l[k])
         out = zeros
-        if laplacian:
-            out = out_neighbour_term(W_into, y - ref) + links.error_deviation(k, y - ref)
+        if net.laplacian:
+            out = out_neighbour_term(net.W_into, y - ref) + links.error_deviation(k, y - ref)
         st.set_constants(fs.round_constants(r[k], ref, out))
     return constants
 
 
-def _diverged(scenario, fs: FollowerSet, Q: np.ndarray) -> None:
+def _diverged(scenario, fs: AgentSet, Q: np.ndarray) -> None:
     bad_round = int(np.argmax(~(np.abs(Q) < DIVERGENCE_BOUND).all(axis=1)))
     bad_cols = np.flatnonzero(~(np.abs(Q[bad_round]) < DIVERGENCE_BOUND))
     col = int(bad_cols[0])

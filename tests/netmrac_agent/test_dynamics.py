@@ -3,7 +3,8 @@ import numpy as np
 import pytest
 
 from netmrac.agent.coupling import neighbour_reference, out_neighbour_term, round_constant_map
-from netmrac.agent.dynamics import ControllerParams, FollowerParams, FollowerSet
+from netmrac.agent.dynamics import AgentSet, ControllerParams
+from netmrac.model.scenario import AgentSpec
 from netmrac.model.transfer import TransferFunction
 from netmrac.graph.generators import make_graph
 
@@ -11,11 +12,11 @@ from netmrac.graph.generators import make_graph
 def make_set(kind, m=4, mu=0.2, scope="agent", error="local"):
     ctrl = ControllerParams(filter_poles=[-1.0], filter_input="applied", tuner=kind, gamma=0.7,
                             beta=3.0, mu=mu, error_form=error, norm_scope=scope, bias=False)
-    followers = [FollowerParams(plant=TransferFunction((1.0, 5.0 + i), (1.0, -3.0 - i, 2.0 + i)),
+    followers = [AgentSpec(id=0, theta_star=None, plant=TransferFunction((1.0, 5.0 + i), (1.0, -3.0 - i, 2.0 + i)),
                                 x0=[0.1 * i, -0.2], input_disturbance=5.0, output_disturbance=0.5,
                                 theta0=[0.3, -0.1 * i, 0.2, -0.4])
                  for i in range(m)]
-    return FollowerSet(followers, ctrl)
+    return AgentSet(followers, ctrl)
 
 
 def textbook_rk4(f, q, dt, steps):
@@ -36,9 +37,9 @@ def test_stepper_is_classical_rk4(kind, scope):
     q = fs.q0 + 0.1 * rng.standard_normal(fs.nq)
     c = fs.round_constants(2.0, rng.standard_normal(fs.count), rng.standard_normal(fs.count))
     expected = textbook_rk4(lambda x: fs.derivative(x, c), q, 0.01, 7)
-    np.testing.assert_allclose(fs.advance(q, c, 0.01, 7), expected, rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(fs.integrate(q, c, 0.01, 7), expected, rtol=1e-13, atol=1e-14)
     # the cached stepper keeps no state between calls
-    np.testing.assert_allclose(fs.advance(q, c, 0.01, 7), expected, rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(fs.integrate(q, c, 0.01, 7), expected, rtol=1e-13, atol=1e-14)
 
 
 @pytest.mark.parametrize("error", ["local", "laplacian"])

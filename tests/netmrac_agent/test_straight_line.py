@@ -1,4 +1,4 @@
-"""The generated straight-line round equals the numpy FollowerSet round it is generated from.
+"""The generated straight-line round equals the numpy AgentSet round it is generated from.
 
 Both cores take the same inputs (random r, y_l, remote y and e, as a node would hear them),
 for every tuner, both error forms, both filter inputs, with and without normalisation and

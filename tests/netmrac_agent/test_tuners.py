@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from netmrac.agent.dynamics import ControllerParams, FollowerParams, FollowerSet
+from netmrac.agent.dynamics import AgentSet, ControllerParams
+from netmrac.model.scenario import AgentSpec
 from netmrac.model.transfer import TransferFunction
 
 PLANT = TransferFunction((1.0, 13.0), (1.0, -21.0, 110.0))   # k = 9
@@ -14,7 +15,7 @@ def make(kind, error="local", bias=False, filter_input="applied"):
                             gamma=GAMMA, beta=BETA, mu=MU, error_form=error, norm_scope="agent",
                             bias=bias)
     p = 4 + int(bias)
-    return FollowerSet([FollowerParams(plant=PLANT, x0=[0.0, 0.0], input_disturbance=VU,
+    return AgentSet([AgentSpec(id=0, theta_star=None, plant=PLANT, x0=[0.0, 0.0], input_disturbance=VU,
                                        output_disturbance=VY, theta0=[0.0] * p)], ctrl)
 
 
@@ -79,7 +80,7 @@ def test_ht2_equals_ht1_when_mu_is_zero():
         ctrl = ControllerParams(filter_poles=[-1.0], filter_input="applied", tuner=kind,
                                 gamma=GAMMA, beta=BETA, mu=0.0, error_form="local",
                                 norm_scope="agent", bias=False)
-        sets.append(FollowerSet([FollowerParams(plant=PLANT, x0=[0, 0], input_disturbance=VU,
+        sets.append(AgentSet([AgentSpec(id=0, theta_star=None, plant=PLANT, x0=[0, 0], input_disturbance=VU,
                                                 output_disturbance=VY, theta0=[0] * 4)], ctrl))
     c = sets[0].round_constants(R, np.array([REF]), None)
     np.testing.assert_allclose(sets[0].derivative(q, c), sets[1].derivative(q, c), rtol=1e-14)

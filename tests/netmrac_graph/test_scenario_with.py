@@ -73,7 +73,7 @@ def test_params_round_trip_through_the_shared_validators():
     s = load_scenario("default", duration=0.1)
     cfg = agent_config(agent_parameters(s, 2))
     assert cfg.timing == Timing(s.timing.dt, s.timing.delta, s.timing.duration)
-    assert cfg.follower.kp_sign == s.agent(2).kp_sign
+    assert cfg.spec.kp_sign == s.agent(2).kp_sign
     lead = leader_config(leader_parameters(s, ["agent_1"]))
     assert lead.reference == s.reference and lead.rounds == s.timing.rounds
 

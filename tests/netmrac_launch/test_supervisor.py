@@ -330,7 +330,7 @@ def test_a_launcher_without_the_leader_stops_a_node_hung_after_finishing(
     # period; a node that printed FINISHED_LINE and then hangs (its teardown spinning in C
     # with the GIL held: SIGINT and SIGTERM go unanswered) is stopped, and the run is complete
     from netmrac.launch import run
-    from netmrac.wire.node_tools import FINISHED_LINE
+    from netmrac.node.console import FINISHED_LINE
 
     monkeypatch.setattr(run, "TEARDOWN_LIMIT", 1.0)
     done = f"print('READY', flush=True)\nprint('{FINISHED_LINE} agent_1', flush=True)\n"

@@ -48,8 +48,8 @@ def test_advance_is_the_textbook_rk4(tf: TransferFunction, kind: str) -> None:
     x0 = np.linspace(0.5, -0.5, tf.order)
     expected = textbook_rk4(tf, ref, dt, steps, x0)
     model = LeaderModel(tf, ref, dt, x0=x0)
-    got = np.concatenate([model.advance(500, record_every=1)[:-1],
-                          model.advance(1000, record_every=1)])    # in two calls: state kept
+    got = np.concatenate([model.integrate(500, record_every=1)[:-1],
+                          model.integrate(1000, record_every=1)])    # in two calls: state kept
     assert_allclose(got, expected, rtol=1e-12, atol=1e-12)
     assert model.step_index == steps and model.t == pytest.approx(steps * dt)
     assert model.output() == pytest.approx(expected[-1], rel=1e-12, abs=1e-12)
@@ -57,10 +57,10 @@ def test_advance_is_the_textbook_rk4(tf: TransferFunction, kind: str) -> None:
 
 def test_record_every_k_samples_every_kth_step() -> None:
     ref, dt = REFERENCES["sines"], 1e-3
-    full = LeaderModel(PAPER, ref, dt).advance(100, record_every=1)
-    every5 = LeaderModel(PAPER, ref, dt).advance(100, record_every=5)
+    full = LeaderModel(PAPER, ref, dt).integrate(100, record_every=1)
+    every5 = LeaderModel(PAPER, ref, dt).integrate(100, record_every=5)
     assert_allclose(every5, full[::5], rtol=0, atol=0)
-    assert LeaderModel(PAPER, ref, dt).advance(10) is None
+    assert LeaderModel(PAPER, ref, dt).integrate(10) is None
 
 
 def test_stage_outputs_are_the_rk4_stage_values() -> None:
@@ -80,7 +80,7 @@ def test_stage_outputs_are_the_rk4_stage_values() -> None:
         s4 = x + dt * k3
         assert_allclose(stages[k], [C @ s1, C @ s2, C @ s3, C @ s4], rtol=1e-12, atol=1e-12)
         x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + A @ s4 + B * ref((k + 1) * dt))
-    plain.advance(50)
+    plain.integrate(50)
     assert_allclose(model.x, plain.x, rtol=1e-13, atol=1e-13)
 
 
@@ -88,7 +88,7 @@ def test_step_response_agrees_with_scipy_lsim_and_the_closed_form() -> None:
     """10 * 3(s + 1)/((s + 2)(s + 3)) from rest: y = 5 + 15 e^{-2t} - 20 e^{-3t}."""
     dt, steps = 1e-3, 5000
     ref = Reference("step", amplitude=10.0)
-    y = LeaderModel(PAPER, ref, dt).advance(steps, record_every=1)
+    y = LeaderModel(PAPER, ref, dt).integrate(steps, record_every=1)
     t = np.arange(steps + 1) * dt
     closed = 5 + 15 * np.exp(-2 * t) - 20 * np.exp(-3 * t)
     assert_allclose(y, closed, rtol=0, atol=1e-10)       # RK4's error at dt = 1 ms: ~1e-12
@@ -103,7 +103,7 @@ def test_sine_response_agrees_with_solve_ivp() -> None:
     t = np.arange(steps + 1) * dt
     sol = solve_ivp(lambda s, x: A @ x + B * ref(s), (0.0, t[-1]), np.zeros(3), t_eval=t,
                     method="DOP853", rtol=1e-12, atol=1e-12)
-    y = LeaderModel(THIRD, ref, dt).advance(steps, record_every=1)
+    y = LeaderModel(THIRD, ref, dt).integrate(steps, record_every=1)
     assert_allclose(y, C @ sol.y, rtol=0, atol=1e-8)
 
 
@@ -112,7 +112,7 @@ def test_blocks_of_rounds_are_the_rounds_of_the_whole_run(kind: str) -> None:
     """The leader node computes r and y_l a block at a time (outputs_every); the in-process
     simulation the whole run at once: the same y_l at every round, to the last bit."""
     ref, dt, substeps, rounds = REFERENCES[kind], 1e-3, 3, 100
-    whole = LeaderModel(THIRD, ref, dt).advance(rounds * substeps, record_every=substeps)
+    whole = LeaderModel(THIRD, ref, dt).integrate(rounds * substeps, record_every=substeps)
     model, blocks, k = LeaderModel(THIRD, ref, dt), [], 0
     while k <= rounds:
         end = min(k + 15, rounds)                  # blocks of 16, the last one shorter

@@ -1,4 +1,4 @@
-"""simulate_batch: many scenarios stacked into one FollowerSet give what simulate gives."""
+"""simulate_batch: many scenarios stacked into one AgentSet give what simulate gives."""
 import dataclasses
 
 import numpy as np

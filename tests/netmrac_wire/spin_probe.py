@@ -1,7 +1,7 @@
 """Helper of test_waitloop.py: one process, a publisher node and a listener node, spun by the
 wait-set loop (default), the SingleThreadedExecutor (NETMRAC_EXECUTOR=single) or the
 EventsExecutor (NETMRAC_EXECUTOR=events), as
-netmrac.wire.node_tools.run_nodes chooses. Prints one JSON line: what each input received.
+netmrac.node.process.run_nodes chooses. Prints one JSON line: what each input received.
 
 ``spin_probe.py COUNT passive``: the listener's subscription is marked PASSIVE (it must not
 wake the loop); COUNT samples are published before the loop starts, a listener timer fires
@@ -18,7 +18,7 @@ from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from netmrac.wire.codec import SampleCodec, stamp_ns
-from netmrac.wire.node_tools import spin_until as spin_executor
+from netmrac.node.process import spin_until as spin_executor
 from netmrac.wire.qos import data_qos
 
 COUNT = int(sys.argv[1])
@@ -29,7 +29,7 @@ BURST = 0 if PASSIVE_MODE else int(sys.argv[2])
 def passive() -> None:
     import time
 
-    from netmrac.wire.waitloop import PASSIVE, spin_until
+    from netmrac.node.waitloop import PASSIVE, spin_until
 
     rclpy.init()
     talker, listener = rclpy.create_node("talker"), rclpy.create_node("listener")
@@ -101,7 +101,7 @@ def main() -> None:
             executor.add_node(node)
         spin_executor(executor, done)
     else:
-        from netmrac.wire.waitloop import spin_until
+        from netmrac.node.waitloop import spin_until
 
         spin_until(nodes, done, rclpy.get_default_context())
     print(json.dumps(got), flush=True)

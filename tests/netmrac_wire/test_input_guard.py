@@ -10,7 +10,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from netmrac.wire.node_tools import InputGuard, NodeFailure
+from netmrac.base.errors import NodeFailure
+from netmrac.node.guard import InputGuard
 
 
 class FakeNode:

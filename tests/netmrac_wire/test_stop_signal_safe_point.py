@@ -22,7 +22,7 @@ pytestmark = [pytest.mark.ros]
 CHILD = textwrap.dedent("""\
     import os, signal, sys
     import rclpy
-    from netmrac.wire import node_tools
+    from netmrac.node import process as node_tools
     rclpy.init()
     node_tools.install_stop_handlers()
     signal.signal(signal.SIGHUP, node_tools._on_sighup)
@@ -58,7 +58,7 @@ WRITER = textwrap.dedent("""\
     import rclpy
     from netmrac.bag.end_record import write_end_record
     from netmrac.bag.writer import BagWriter
-    from netmrac.wire import node_tools
+    from netmrac.node import process as node_tools
     from netmrac.wire.codec import SampleCodec
     rclpy.init()
     node_tools.install_stop_handlers()

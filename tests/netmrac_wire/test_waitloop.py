@@ -66,7 +66,7 @@ def test_an_unknown_executor_is_one_line(tmp_path: Path) -> None:
 
 
 def test_a_passive_subscription_is_drained_at_wake_ups_it_does_not_cause(tmp_path: Path) -> None:
-    """Real-time nodes take their held inputs at the tick (netmrac.wire.waitloop.PASSIVE)."""
+    """Real-time nodes take their held inputs at the tick (netmrac.node.waitloop.PASSIVE)."""
     got = received(tmp_path, None, "passive")
     assert got["values"] == [float(k) for k in range(COUNT)]      # each once, in order
     # queued before the loop started, yet not delivered at its first wait (an active

@@ -356,7 +356,7 @@ def test_json_of_params_and_bags_is_bounded_and_text(text: str, phrase: str) -> 
 def test_a_params_array_longer_than_rcl_can_parse_in_time_is_one_line(tmp_path) -> None:
     """rcl's own params parser took minutes over a 200 000-entry array inside the 1 MiB cap:
     arrays are capped before rcl sees the file."""
-    from netmrac.wire.node_tools import MAX_PARAM_LIST, check_ros_args
+    from netmrac.node.parameters import MAX_PARAM_LIST, check_ros_args
 
     params = tmp_path / "agents.yaml"
     params.write_text("agent_1:\n  ros__parameters:\n    initial.theta: ["

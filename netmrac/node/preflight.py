@@ -5,7 +5,7 @@ imports rclpy, and exits with code 102 and its own text for any middleware but t
 was built with. A node module imports this module before rclpy; when the process runs that
 node (``python -m netmrac.agent.node``, ``ros2 run netmrac agent``), a bad ``ROS_DOMAIN_ID``
 or ``RMW_IMPLEMENTATION`` ends it here with one line and exit code 2
-(:func:`netmrac.wire.environment.check_ros_environment`). A library import does nothing.
+(:func:`netmrac.node.environment.check_ros_environment`). A library import does nothing.
 """
 from __future__ import annotations
 
@@ -29,7 +29,7 @@ def check_before_rclpy() -> None:
     if not runs_a_node():
         return
     from netmrac.base.errors import NetmracError, one_line, safe_console
-    from netmrac.wire.environment import check_ros_environment
+    from netmrac.node.environment import check_ros_environment
 
     try:
         check_ros_environment()

@@ -130,3 +130,13 @@ def spin_until(nodes: list, done: Callable[[], bool], context, *,
                     taken = take(msg_type, raw) if drain else None
         if ran and done():
             return
+
+
+def steady_timer(node, period_s: float, callback: Callable[[], None]):
+    """``node.create_timer`` on the steady clock: a protocol timer (matching, watchdog,
+    start-up, realtime ticks) never follows /clock, whatever ``use_sim_time`` says."""
+    from rclpy.clock import Clock, ClockType
+
+    timer = node.create_timer(period_s, callback, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    entities_changed()
+    return timer
