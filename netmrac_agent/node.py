@@ -32,7 +32,6 @@ from std_msgs.msg import Float64, String
 
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, quote, run_cli
-from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (LEADER_BLOCK, READY, START, agent_batch, agent_e,
                           agent_node, agent_state, agent_y)
 from netmrac.wire.batch import BatchCodec, batch_end, batch_rounds
@@ -40,7 +39,7 @@ from netmrac.wire.codec import HEADER_BYTES, SampleCodec, stamp_ns
 from netmrac.base.errors import NodeFailure
 from netmrac.node.console import say
 from netmrac.node.guard import InputGuard, matched, missing_matches
-from netmrac.node.parameters import (SIM_TIME_REFUSED, ParamDoc, check_ros_args,
+from netmrac.node.parameters import (SIM_TIME_REFUSED, check_ros_args,
                                      describe_parameters, parameters_of)
 from netmrac.node.process import run_nodes, wait_acked
 from netmrac.node.realtime import take_realtime_priority
@@ -52,7 +51,7 @@ from netmrac.node.waitloop import PASSIVE, entities_changed
 from netmrac.agent.core import sample_names
 from netmrac.agent.impairments import agent_links
 from netmrac.agent.rounds import RoundDriver, check_same_config, make_core, process_groups
-from netmrac.agent.params import agent_config
+from netmrac.agent.params import PARAMETERS, agent_config
 from netmrac.graph.graph import LEADER, MAX_AGENTS
 from netmrac.model.impairments import LEADER_OUTPUT, REFERENCE, Input
 
@@ -60,46 +59,6 @@ START_TIMEOUT = 60.0   # s to get every publisher/subscription matched
 LEADER_BLOCK_KEY = Input("block", LEADER)    # the guard of /netmrac/leader_block
 IDLE_FLUSH_S = 0.05   # s without a round taken before a partial batch goes to the recorder
 
-PARAMETERS = {
-    "agent_id": ParamDoc("this follower's id i (the node is agent_<i>)", 1),
-    "m": ParamDoc("number of followers in the graph", 1),
-    "mode": ParamDoc("sync (lockstep rounds) | realtime (wall-clock timer at 1/delta)"),
-    "in_neighbours": ParamDoc("ids j of the agents this one hears (w_ij > 0, Eq. 3)"),
-    "in_weights": ParamDoc("w_ij of each in-neighbour, in in_neighbours order (Eq. 3)"),
-    "leader_weight": ParamDoc("w_il, the weight of the leader's output (0: not first layer)",
-                              0.0, 1.0),
-    "out_neighbours": ParamDoc("ids k of the agents that hear this one (Laplacian error form)"),
-    "out_weights": ParamDoc("w_ki of each out-neighbour, in out_neighbours order"),
-    "plant.num": ParamDoc("numerator of the simulated plant W_i(s), highest power first "
-                          "(Eq. 1, Assumption 1)"),
-    "plant.den": ParamDoc("monic denominator of W_i(s), highest power first"),
-    "plant.x0": ParamDoc("initial plant state (controllable canonical form), n values"),
-    "disturbance.input": ParamDoc("constant input disturbance v_u (Eq. 1)"),
-    "disturbance.output": ParamDoc("constant output disturbance v_y (Eq. 1)"),
-    "filter.poles": ParamDoc("n - 1 stable poles of the filters' Lambda (Eqs. 13-15)"),
-    "filter.input": ParamDoc("applied (u + v_u, Eq. 14 as printed) | commanded (u)"),
-    "tuner.kind": ParamDoc("gradient (Eq. 22) | ht1 | ht2 (Eqs. 33-35)"),
-    "tuner.gamma": ParamDoc("adaptation gain gamma (Gamma = gamma I), > 0", 0.0),
-    "tuner.beta": ParamDoc("high-order tuner gain beta, > 0 for ht1/ht2 (unused by gradient)",
-                           0.0),
-    "tuner.mu": ParamDoc("normalisation weight mu in N = 1 + mu eta'eta", 0.0),
-    "adaptation.error": ParamDoc("local (g_i = e_i) | laplacian (g_i = (L_m' e)_i)"),
-    "adaptation.bias": ParamDoc("true: a constant 1 in the regressor (one more gain)"),
-    "initial.theta": ParamDoc("theta_i(0): 2n values (2n + 1 with adaptation.bias)"),
-    "timing.dt": ParamDoc("RK4 step in s, > 0", 0.0),
-    "timing.delta": ParamDoc("communication period Delta in s, a multiple of timing.dt", 0.0),
-    "timing.rounds": ParamDoc("rounds K of the run (T = K delta)", 1),
-    "sync.window": ParamDoc("rounds the leader may run ahead of the recorder; sets the topics' "
-                            "queue depth", 1, MAX_WINDOW),
-    "sync.timeout": ParamDoc("s a sync agent waits for an input before failing the run, > 0",
-                             0.0, MAX_TIMEOUT),
-    "impairments": ParamDoc("none, or the scenario's impairments section as JSON text"),
-    "sync.y_readers": ParamDoc("subscriptions /agent_<i>/y must have before time starts, when "
-                               "agents share processes (default: one per listener)", 0),
-    "sync.e_readers": ParamDoc("subscriptions /agent_<i>/e must have before time starts, when "
-                               "agents share processes (default: one per in-neighbour)", 0),
-}
-"""The descriptors ``ros2 param describe agent_<i> NAME`` shows (ranges: the validators')."""
 
 
 class AgentNode(Node):

@@ -26,10 +26,11 @@ from typing import Any, Mapping
 
 from netmrac.base.errors import ConfigError
 from netmrac.model.defaults import (DEFAULT_TIMEOUT, DEFAULT_WINDOW, ERROR_FORMS, FILTER_INPUTS,
-                                    MODES)
+                                    MAX_DT, MAX_GAIN, MAX_ROUNDS, MAX_SIGNAL, MAX_TIMEOUT,
+                                    MAX_WINDOW, MODES)
 from netmrac.model.impairments import Impairments
 from netmrac.graph.graph import MAX_AGENTS
-from netmrac.model.params import ParamReader
+from netmrac.model.params import Param, ParamReader
 from netmrac.model.scenario import AgentSpec, parse_impairments
 from netmrac.model.validate import (check_timeout, check_window,
                                     TimedConfig, Timing, check_bool, check_filter_order,
@@ -41,8 +42,8 @@ from netmrac.model.validate import (check_timeout, check_window,
 from netmrac.agent.dynamics import ControllerParams
 
 
-# ROS params files cannot hold an empty array: these lists are left out when empty.
-OPTIONAL_LISTS = ("in_neighbours", "in_weights", "out_neighbours", "out_weights", "filter.poles")
+# ROS params files cannot hold an empty array: the optional lists of PARAMETERS are left out
+# when empty.
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -137,13 +138,57 @@ def without_empty_lists(params: dict) -> dict:
     return {k: v for k, v in params.items() if not (isinstance(v, list) and not v)}
 
 
-KNOWN_KEYS = frozenset((
-    "agent_id", "m", "mode", "in_neighbours", "in_weights", "leader_weight", "out_neighbours",
-    "out_weights", "plant.num", "plant.den", "plant.x0", "disturbance.input",
-    "disturbance.output", "filter.poles", "filter.input", "tuner.kind", "tuner.gamma",
-    "tuner.beta", "tuner.mu", "adaptation.error", "adaptation.bias", "initial.theta",
-    "timing.dt", "timing.delta", "timing.rounds", "sync.window", "sync.timeout", "impairments",
-    "sync.y_readers", "sync.e_readers"))
+PARAMETERS: dict[str, Param] = {
+    "agent_id": Param("this agent's id i (the node is agent_<i>)", 1, MAX_AGENTS),
+    "m": Param("number of agents in the graph", 1, MAX_AGENTS),
+    "mode": Param("sync (lockstep rounds) | realtime (wall-clock timer at 1/delta)"),
+    "in_neighbours": Param("ids j of the agents this one hears (w_ij > 0, Eq. 3)",
+                           optional=True),
+    "in_weights": Param("w_ij of each in-neighbour, in in_neighbours order (Eq. 3)",
+                        optional=True),
+    "leader_weight": Param("w_il, the weight of the leader's output (0: not first layer)",
+                           0.0, 1.0),
+    "out_neighbours": Param("ids k of the agents that hear this one (Laplacian error form)",
+                            optional=True),
+    "out_weights": Param("w_ki of each out-neighbour, in out_neighbours order", optional=True),
+    "plant.num": Param("numerator of the simulated plant W_i(s), highest power first "
+                       "(Eq. 1, Assumption 1)"),
+    "plant.den": Param("monic denominator of W_i(s), highest power first"),
+    "plant.x0": Param("initial plant state (controllable canonical form), n values"),
+    "disturbance.input": Param("constant input disturbance v_u (Eq. 1)", -MAX_SIGNAL,
+                               MAX_SIGNAL),
+    "disturbance.output": Param("constant output disturbance v_y (Eq. 1)", -MAX_SIGNAL,
+                                MAX_SIGNAL),
+    "filter.poles": Param("n - 1 stable poles of the filters' Lambda (Eqs. 13-15)",
+                          optional=True),
+    "filter.input": Param("applied (u + v_u, Eq. 14 as printed) | commanded (u)"),
+    "tuner.kind": Param("gradient (Eq. 22) | ht1 | ht2 (Eqs. 33-35)"),
+    "tuner.gamma": Param("adaptation gain gamma (Gamma = gamma I), > 0", 0.0, MAX_GAIN,
+                         low_open=True),
+    "tuner.beta": Param("high-order tuner gain beta, > 0 for ht1/ht2 (unused by gradient)",
+                        0.0, MAX_GAIN),
+    "tuner.mu": Param("normalisation weight mu in N = 1 + mu eta'eta", 0.0, MAX_GAIN),
+    "adaptation.error": Param("local (g_i = e_i) | laplacian (g_i = (L_m' e)_i)"),
+    "adaptation.bias": Param("true: a constant 1 in the regressor (one more gain)"),
+    "initial.theta": Param("theta_i(0): 2n values (2n + 1 with adaptation.bias)"),
+    "timing.dt": Param("RK4 step in s, > 0", 0.0, MAX_DT, low_open=True),
+    "timing.delta": Param("communication period Delta in s, a multiple of timing.dt", 0.0,
+                          low_open=True),
+    "timing.rounds": Param("rounds K of the run (T = K delta)", 1, MAX_ROUNDS),
+    "sync.window": Param("rounds the leader may run ahead of the recorder; sets the topics' "
+                         "queue depth", 1, MAX_WINDOW),
+    "sync.timeout": Param("s a sync agent waits for an input before failing the run, > 0",
+                          0.0, MAX_TIMEOUT, low_open=True),
+    "impairments": Param("none, or the scenario's impairments section as JSON text"),
+    "sync.y_readers": Param("subscriptions /agent_<i>/y must have before time starts, when "
+                            "agents share processes (default: one per listener)", 0,
+                            MAX_AGENTS - 1, optional=True),
+    "sync.e_readers": Param("subscriptions /agent_<i>/e must have before time starts, when "
+                            "agents share processes (default: one per in-neighbour)", 0,
+                            MAX_AGENTS - 1, optional=True),
+}
+"""Every parameter of ``agent_<i>``, declared once: the keys a params file may hold, what
+``ros2 param describe agent_<i> NAME`` shows, the bounds :func:`agent_config` enforces."""
 
 
 def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
@@ -155,18 +200,17 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
     The checks are the scenario loader's (:mod:`netmrac.model.validate`), so a params file
     written by hand is held to the rules of a scenario file.
     """
-    rd = ParamReader(params, source, KNOWN_KEYS, optional_lists=OPTIONAL_LISTS,
-                     doc="netmrac.agent/params.py")
+    rd = ParamReader(params, source, PARAMETERS, doc="netmrac.agent/params.py")
     get, num, integer, choice, items = rd.get, rd.num, rd.integer, rd.choice, rd.list
 
-    agent_id, m = integer("agent_id", 1, MAX_AGENTS), integer("m", 1, MAX_AGENTS)
+    agent_id, m = integer("agent_id"), integer("m")
     if node_id is not None and agent_id != node_id:
         raise ConfigError(source, "agent_id", f"is {agent_id}", f"{node_id} (the node's own id)")
     if agent_id > m:
         raise ConfigError(source, "agent_id", f"is {agent_id} but m = {m}", f"1..{m}")
     ins = check_id_list(items("in_neighbours"), source, "in_neighbours", m, exclude=agent_id)
     outs = check_id_list(items("out_neighbours"), source, "out_neighbours", m, exclude=agent_id)
-    leader_w = num("leader_weight", low=0.0, high=1.0)
+    leader_w = num("leader_weight")
     in_weights = check_weights(ins, items("in_weights"), source, "in_weights",
                                ids_field="in_neighbours", leader_weight=leader_w)
     out_weights = check_weights(outs, items("out_weights"), source, "out_weights",
@@ -194,7 +238,7 @@ def agent_config(params: Mapping[str, Any], source: str = "ros-params", *,
     return AgentConfig(agent_id=agent_id, m=m, mode=choice("mode", MODES),
                        in_weights=in_weights, leader_weight=leader_w, out_weights=out_weights,
                        spec=spec, ctrl=ctrl, timing=timing,
-                       window=check_window(integer("sync.window", 1), source, "sync.window"),
+                       window=check_window(integer("sync.window"), source, "sync.window"),
                        timeout=check_timeout(get("sync.timeout"), source, "sync.timeout"),
                        impairments=_impairments(params.get("impairments", "none"), source,
                                                 ctrl.error_form, timing),

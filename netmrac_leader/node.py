@@ -22,51 +22,24 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64, Int64, String
 
-from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import CLOCK, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY, START
 from netmrac.wire.batch import BatchCodec, ClockCodec, batch_end, batch_rounds
 from netmrac.wire.codec import SampleCodec
 from netmrac.base.errors import NodeFailure
 from netmrac.node.console import say
 from netmrac.node.guard import matched, missing_matches
-from netmrac.node.parameters import SIM_TIME_REFUSED, ParamDoc, describe_parameters, parameters_of
+from netmrac.node.parameters import SIM_TIME_REFUSED, describe_parameters, parameters_of
 from netmrac.node.process import run_nodes, wait_acked
 from netmrac.node.waitloop import steady_timer
 from netmrac.wire.qos import data_qos, latched_qos
 from netmrac.wire.timeline import delta_ns, stamp_of_round
 
 from netmrac.leader.model import LeaderModel
-from netmrac.leader.params import leader_config
+from netmrac.leader.params import PARAMETERS, leader_config
 
 START_TIMEOUT = 90.0
 PROGRESS_EVERY = 2.0   # s between progress lines on stdout
 
-PARAMETERS = {
-    "mode": ParamDoc("sync (lockstep rounds) | realtime (wall-clock timer at 1/delta)"),
-    "m": ParamDoc("number of followers"),
-    "ready_nodes": ParamDoc("nodes that must announce themselves on /netmrac/ready before "
-                            "time starts"),
-    "leader.num": ParamDoc("numerator of the leader model W_l(s), highest power first (Eq. 2)"),
-    "leader.den": ParamDoc("monic, stable denominator of W_l(s), highest power first"),
-    "reference.kind": ParamDoc("step | square | sine | sines"),
-    "reference.amplitude": ParamDoc("amplitude of r(t) (step, square, sine)"),
-    "reference.offset": ParamDoc("constant added to r(t)"),
-    "reference.start": ParamDoc("s at which a step starts, >= 0", 0.0),
-    "reference.period": ParamDoc("period of a square wave in s, > 0", 0.0),
-    "reference.amplitudes": ParamDoc("amplitudes of the sines components"),
-    "reference.frequencies_hz": ParamDoc("frequencies in Hz of the sine(s) components"),
-    "reference.phases": ParamDoc("phases in rad of the sine(s) components"),
-    "timing.dt": ParamDoc("RK4 step in s, > 0", 0.0),
-    "timing.delta": ParamDoc("communication period Delta in s, a multiple of timing.dt", 0.0),
-    "timing.rounds": ParamDoc("rounds K of the run (T = K delta)", 1),
-    "r_subscribers": ParamDoc("subscribers the leader's r must have before time starts", 0),
-    "y_subscribers": ParamDoc("subscribers the leader's y_l must have before time starts", 0),
-    "sync.window": ParamDoc("rounds the leader may run ahead of the recorder's progress", 1,
-                            MAX_WINDOW),
-    "sync.timeout": ParamDoc("s; the leader fails the run after twice this without progress, "
-                             "> 0", 0.0, MAX_TIMEOUT),
-}
-"""The descriptors ``ros2 param describe leader NAME`` shows (ranges: the validators')."""
 
 
 class LeaderNode(Node):

@@ -17,9 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW, MODES
+from netmrac.model.defaults import (DEFAULT_TIMEOUT, DEFAULT_WINDOW, MAX_DT, MAX_ROUNDS,
+                                    MAX_SIGNAL, MAX_TIMEOUT, MAX_WINDOW, MODES)
 from netmrac.graph.graph import MAX_AGENTS
-from netmrac.model.params import ParamReader
+from netmrac.model.params import Param, ParamReader
 from netmrac.model.reference import Reference
 from netmrac.model.transfer import TransferFunction
 from netmrac.model.validate import (NODE_NAME, check_timeout, check_window,
@@ -87,11 +88,36 @@ def leader_parameters(scenario, ready_nodes: list[str], *, mode: str = "sync",
     }
 
 
-KNOWN_KEYS = frozenset((
-    "mode", "ready_nodes", "leader.num", "leader.den", "reference.kind", "reference.amplitude",
-    "reference.offset", "reference.start", "reference.period", "reference.amplitudes",
-    "reference.frequencies_hz", "reference.phases", "timing.dt", "timing.delta",
-    "timing.rounds", "r_subscribers", "y_subscribers", "sync.window", "sync.timeout"))
+PARAMETERS: dict[str, Param] = {
+    "mode": Param("sync (lockstep rounds) | realtime (wall-clock timer at 1/delta)"),
+    "ready_nodes": Param("nodes that must announce themselves on /netmrac/ready before "
+                         "time starts"),
+    "leader.num": Param("numerator of the leader model W_l(s), highest power first (Eq. 2)"),
+    "leader.den": Param("monic, stable denominator of W_l(s), highest power first"),
+    "reference.kind": Param("step | square | sine | sines"),
+    "reference.amplitude": Param("amplitude of r(t) (step, square, sine)", -MAX_SIGNAL,
+                                 MAX_SIGNAL),
+    "reference.offset": Param("constant added to r(t)", -MAX_SIGNAL, MAX_SIGNAL),
+    "reference.start": Param("s at which a step starts, >= 0", 0.0),
+    "reference.period": Param("period of a square wave in s, > 0", 0.0, low_open=True),
+    "reference.amplitudes": Param("amplitudes of the sines components"),
+    "reference.frequencies_hz": Param("frequencies in Hz of the sine(s) components"),
+    "reference.phases": Param("phases in rad of the sine(s) components"),
+    "timing.dt": Param("RK4 step in s, > 0", 0.0, MAX_DT, low_open=True),
+    "timing.delta": Param("communication period Delta in s, a multiple of timing.dt", 0.0,
+                          low_open=True),
+    "timing.rounds": Param("rounds K of the run (T = K delta)", 1, MAX_ROUNDS),
+    "r_subscribers": Param("subscribers the leader's r must have before time starts", 0,
+                           MAX_AGENTS + 1),
+    "y_subscribers": Param("subscribers the leader's y_l must have before time starts", 0,
+                           MAX_AGENTS + 1),
+    "sync.window": Param("rounds the leader may run ahead of the recorder's progress", 1,
+                         MAX_WINDOW),
+    "sync.timeout": Param("s; the leader fails the run after twice this without progress, "
+                          "> 0", 0.0, MAX_TIMEOUT, low_open=True),
+}
+"""Every parameter of ``leader``, declared once: the keys a params file may hold, what
+``ros2 param describe leader NAME`` shows, the bounds :func:`leader_config` enforces."""
 
 
 def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader") -> LeaderConfig:
@@ -101,7 +127,7 @@ def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader
     dt with dt <= Delta, whole rounds, W_ell stable (Assumption 1), the reference as in a
     scenario file (for ``sine``/``sines`` one frequency and one phase per amplitude).
     """
-    rd = ParamReader(params, source, KNOWN_KEYS, doc="netmrac.leader/params.py")
+    rd = ParamReader(params, source, PARAMETERS, doc="netmrac.leader/params.py")
     get, integer = rd.get, rd.integer
     mode = rd.choice("mode", MODES)
     tf = check_transfer_function(rd.list("leader.num"), rd.list("leader.den"), source, "leader",
@@ -117,7 +143,7 @@ def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader
     plural = {"amplitude": "amplitudes", "frequency_hz": "frequencies_hz", "phase": "phases"}
     ref = check_reference(
         kind, source, amplitude=get("reference.amplitude"), offset=get("reference.offset"),
-        start=get("reference.start"), period=get("reference.period"),
+        start=get("reference.start"), period=rd.num("reference.period"),
         components=list(zip(lists["amplitudes"], lists["frequencies_hz"], lists["phases"]))
         if kind in ("sine", "sines") else None,
         component_field=lambda k, key: f"reference.{plural[key]}[{k}]")
@@ -129,7 +155,7 @@ def leader_config(params: Mapping[str, Any], source: str = "ros-params of leader
     return LeaderConfig(mode=mode, tf=tf, reference=ref, timing=timing,
                         ready_nodes=check_name_list(rd.list("ready_nodes"), source, "ready_nodes",
                                                     allowed="node names", pattern=NODE_NAME),
-                        r_subscribers=integer("r_subscribers", 0, MAX_AGENTS + 1),
-                        y_subscribers=integer("y_subscribers", 0, MAX_AGENTS + 1),
-                        window=check_window(integer("sync.window", 1), source, "sync.window"),
+                        r_subscribers=integer("r_subscribers"),
+                        y_subscribers=integer("y_subscribers"),
+                        window=check_window(integer("sync.window"), source, "sync.window"),
                         timeout=check_timeout(get("sync.timeout"), source, "sync.timeout"))

@@ -34,7 +34,6 @@ from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import (make_dir, move_aside, read_input_text, remove_own_file,
                                 write_file)
 from netmrac.base.yamlfile import parse_json
-from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
 from netmrac.wire import (CLOCK, JOINT_STATE, LEADER_BLOCK, LEADER_R, LEADER_Y, PROGRESS, READY,
                           START, agent_batch, agent_e, agent_state, agent_y,
                           is_coupling_topic)
@@ -44,38 +43,19 @@ from netmrac.wire.timeline import delta_ns, round_of_stamp, stamp_of_round
 from netmrac.base.errors import NodeFailure
 from netmrac.node.console import say
 from netmrac.node.guard import matched
-from netmrac.node.parameters import SIM_TIME_REFUSED, ParamDoc, describe_parameters, parameters_of
+from netmrac.node.parameters import SIM_TIME_REFUSED, describe_parameters, parameters_of
 from netmrac.node.process import end_reason, run_nodes, wait_acked
 from netmrac.node.waitloop import steady_timer
 from netmrac.wire.qos import coupling_qos, data_qos, latched_qos
 
 from netmrac.bag.end_record import write_end_record
-from netmrac.bag.recorder_params import SOURCE, recorder_config
+from netmrac.bag.recorder_params import PARAMETERS, SOURCE, recorder_config
 from netmrac.bag.run_files import write_run_files
 from netmrac.bag.writer import BagWriter, offered_qos_yaml_of
 
 CLOCK_TYPE = "rosgraph_msgs/msg/Clock"
 START_TIMEOUT = 90.0
 
-PARAMETERS = {
-    "bag.path": ParamDoc("absolute path of the bag directory to create (new or empty)"),
-    "topics": ParamDoc("the topics recorded (every data topic of the run)"),
-    "timing.delta": ParamDoc("communication period Delta in s (round k = stamp / Delta), > 0",
-                             0.0),
-    "timing.rounds": ParamDoc("rounds K of the run", 1),
-    "mode": ParamDoc("sync (progress on /netmrac/progress paces the leader) | realtime"),
-    "sync.window": ParamDoc("rounds the leader may run ahead of the recorder", 1,
-                            MAX_WINDOW),
-    "sync.timeout": ParamDoc("s a round may stay incomplete before the recorder fails, > 0",
-                             0.0, MAX_TIMEOUT),
-    "run.scenario_file": ParamDoc("absolute path of the scenario file attached to the bag"),
-    "run.graph_file": ParamDoc("absolute path of the graph file attached to the bag"),
-    "run.info_json": ParamDoc("the run's metadata as JSON text (attached to the bag)"),
-    "run.id": ParamDoc("id of the launch (a restarted recorder moves its own earlier attempt "
-                       "aside)"),
-    "run.stop_file": ParamDoc("absolute path of the launcher's stop note (why a run ended)"),
-}
-"""The descriptors ``ros2 param describe recorder NAME`` shows (ranges: the validators')."""
 PATH_PARAMETERS = ("bag.path", "run.scenario_file", "run.graph_file", "run.stop_file")
 
 

@@ -17,14 +17,36 @@ from typing import Any, Mapping
 
 from netmrac.base.errors import ConfigError
 from netmrac.base.yamlfile import parse_json
-from netmrac.model.defaults import MODES
-from netmrac.model.params import ParamReader
-from netmrac.model.validate import (TOPIC_NAME, check_name_list, check_round_length, check_rounds,
-                                    check_timeout, check_window)
+from netmrac.model.defaults import MAX_ROUNDS, MAX_TIMEOUT, MAX_WINDOW, MIN_DELTA, MODES
+from netmrac.model.params import Param, ParamReader
+from netmrac.model.validate import (MAX_DELTA, TOPIC_NAME, check_name_list, check_round_length,
+                                    check_rounds, check_timeout, check_window)
 
-REQUIRED = ("bag.path", "topics", "timing.delta", "timing.rounds", "mode", "sync.window",
-            "sync.timeout")
-OPTIONAL = ("run.scenario_file", "run.graph_file", "run.info_json", "run.id", "run.stop_file")
+PARAMETERS: dict[str, Param] = {
+    "bag.path": Param("absolute path of the bag directory to create (new or empty)"),
+    "topics": Param("the topics recorded (every data topic of the run)"),
+    "timing.delta": Param("communication period Delta in s (round k = stamp / Delta)",
+                          MIN_DELTA, MAX_DELTA),
+    "timing.rounds": Param("rounds K of the run", 1, MAX_ROUNDS),
+    "mode": Param("sync (progress on /netmrac/progress paces the leader) | realtime"),
+    "sync.window": Param("rounds the leader may run ahead of the recorder", 1, MAX_WINDOW),
+    "sync.timeout": Param("s a round may stay incomplete before the recorder fails, > 0",
+                          0.0, MAX_TIMEOUT, low_open=True),
+    "run.scenario_file": Param("absolute path of the scenario file attached to the bag",
+                               optional=True),
+    "run.graph_file": Param("absolute path of the graph file attached to the bag",
+                            optional=True),
+    "run.info_json": Param("the run's metadata as JSON text (attached to the bag)",
+                           optional=True),
+    "run.id": Param("id of the launch (a restarted recorder moves its own earlier attempt "
+                    "aside)", optional=True),
+    "run.stop_file": Param("absolute path of the launcher's stop note (why a run ended)",
+                           optional=True),
+}
+"""Every parameter of ``recorder``, declared once: the keys a params file may hold, what
+``ros2 param describe recorder NAME`` shows, the bounds :func:`recorder_config` enforces."""
+REQUIRED = tuple(key for key, param in PARAMETERS.items() if not param.optional)
+OPTIONAL = tuple(key for key, param in PARAMETERS.items() if param.optional)
 SOURCE = "ros-params of recorder"
 
 
@@ -52,7 +74,7 @@ def recorder_config(params: Mapping[str, Any],
     for key in REQUIRED:              # every missing parameter is named before any bad value
         if key not in params:
             raise ConfigError(source, key, "is missing", "see netmrac/bag/recorder.py")
-    rd = ParamReader(params, source, REQUIRED + OPTIONAL, doc="netmrac/bag/recorder.py")
+    rd = ParamReader(params, source, PARAMETERS, doc="netmrac/bag/recorder.py")
     text = {}
     for key in ("bag.path",) + OPTIONAL:
         value = params.get(key, "")
@@ -72,8 +94,7 @@ def recorder_config(params: Mapping[str, Any],
         mode=rd.choice("mode", MODES),
         delta=check_round_length(rd.get("timing.delta"), source, "timing.delta"),
         rounds=check_rounds(rd.get("timing.rounds"), source, "timing.rounds"),
-        window=check_window(rd.integer("sync.window", 1), source, "sync.window"),
-        timeout=check_timeout(rd.num("sync.timeout", low=0.0, low_open=True), source,
-                              "sync.timeout"),
+        window=check_window(rd.integer("sync.window"), source, "sync.window"),
+        timeout=check_timeout(rd.num("sync.timeout"), source, "sync.timeout"),
         scenario_file=text["run.scenario_file"], graph_file=text["run.graph_file"],
         run_info=info, run_id=text["run.id"], stop_file=text["run.stop_file"])

@@ -9,13 +9,13 @@ params file is checked before rcl parses it (:func:`check_ros_args`): a bad one 
 from __future__ import annotations
 
 import sys
-from dataclasses import dataclass
 from typing import Callable, Mapping
 
 from netmrac.base.errors import ConfigError, NetmracError
 from netmrac.base.files import read_input_text
 from netmrac.base.yamlfile import parse_yaml
 from netmrac.graph.graph import MAX_AGENTS
+from netmrac.model.params import Param
 
 
 ROS_BUILTIN_PARAMETERS = ("use_sim_time", "start_type_description_service")
@@ -58,28 +58,17 @@ SIM_TIME_REFUSED = {
 """Why each netmrac node refuses ``use_sim_time: true`` (docs/runtime-environment.md)."""
 
 
-@dataclass(frozen=True)
-class ParamDoc:
-    """What ``ros2 param describe`` shows of one netmrac parameter (all are read-only).
-
-    ``low``/``high``: the validator's bounds (an open bound is stated in ``description``);
-    applied as a FloatingPointRange to float parameters, an IntegerRange to integer ones.
-    """
-
-    description: str
-    low: float | None = None
-    high: float | None = None
-
-
 INT64_MAX = 2 ** 63 - 1
 
 
-def describe_parameters(node, docs: Mapping[str, ParamDoc]) -> None:
-    """Give every declared netmrac parameter of ``node`` its descriptor from ``docs``.
+def describe_parameters(node, table: Mapping[str, Param]) -> None:
+    """Give every declared netmrac parameter of ``node`` its descriptor from its node's
+    :class:`~netmrac.model.params.Param` table (``PARAMETERS`` of the node's params module).
 
     Each becomes read-only (it defines the run; the node reads it once) with a description
-    and, where the validator has bounds, a range. Called after validation, so every value is
-    inside its range.
+    and, where it has bounds, a range (FloatingPointRange for a float, IntegerRange for an
+    integer; an open bound is stated in the description). Called after validation, so every
+    value is inside its range.
     """
     from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
     from rclpy.parameter import Parameter
@@ -87,7 +76,7 @@ def describe_parameters(node, docs: Mapping[str, ParamDoc]) -> None:
     for name, param in node.get_parameters_by_prefix("").items():
         if name in ROS_BUILTIN_PARAMETERS:
             continue
-        doc = docs.get(name, ParamDoc("(not a netmrac parameter)"))
+        doc = table.get(name, Param("(not a netmrac parameter)"))
         declared = node.describe_parameter(name)      # rclpy's own object: not changed
         descriptor = ParameterDescriptor(type=declared.type, description=doc.description,
                                          read_only=True)
