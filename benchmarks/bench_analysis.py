@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.analysis.synthetic import write_bag_from_trajectory
 from netmrac.bag import open_bag
 from netmrac.base.cli import ArgumentParser
@@ -71,7 +71,7 @@ def main() -> int:
         print(f"bag: {bag}: {opened.message_count:,} messages on {len(opened.topics)} topics, "
               f"{size / 1e6:.1f} MB", flush=True)
         with Stopwatch("load_run") as load:
-            run = load_run(bag)
+            run = read_run(bag)
         with Stopwatch("norms") as norm:
             norms = trajectory_norms(run.trajectory)
     total = load.wall + norm.wall

@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.bag.reader import read_joint_state_columns
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, run_cli
@@ -137,7 +137,7 @@ def realtime_case(m: int, group: int, delta: float, duration: float, out: Path,
                f"Delta={delta * 1e3:g} ms" + (f" rt {rt_priority}" if rt_priority else ""),
                m=m, group=group, delta=delta)
     if row["code"] == 0:
-        traj = load_run(row["bag"]).trajectory
+        traj = read_run(row["bag"]).trajectory
         k0 = min(int(round(warmup / delta)), len(traj.t) - 2)
         counted = len(traj.t) - 1 - k0
         missed = traj.extra["missed"][-1] - traj.extra["missed"][k0]   # cumulative counts

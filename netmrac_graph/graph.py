@@ -296,13 +296,14 @@ def graph_from_dict(data: Any, source: str) -> Graph:
                  source=source, description=top.raw("description", ""))
 
 
-def load_graph(path: str | Path) -> Graph:
-    """Read, parse and validate a graph file."""
+def read_graph(path: str | Path) -> Graph:
+    """Read, parse and validate the graph file ``path`` (a shipped name too:
+    :func:`netmrac.load_graph`)."""
     return read_graph_file(path)[0]
 
 
 def read_graph_file(path: str | Path) -> tuple[Graph, str]:
-    """:func:`load_graph` and the file's text (what a scenario and a bag carry), read once."""
+    """:func:`read_graph` and the file's text (what a scenario and a bag carry), read once."""
     data, text = read_yaml(path, "graph")
     return graph_from_dict(data, str(path)), text
 

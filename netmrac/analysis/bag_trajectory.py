@@ -59,7 +59,7 @@ class RecordedRun:
     rounds: dict[str, Any] = field(default_factory=dict)
 
 
-def load_run(path: str | os.PathLike[str] | Bag, scenario: str | os.PathLike[str] | None = None,
+def read_run(path: str | os.PathLike[str] | Bag, scenario: str | os.PathLike[str] | None = None,
              graph: str | os.PathLike[str] | None = None) -> RecordedRun:
     """Read bag ``path``: samples aligned on the rounds every topic has, plus its scenario.
 
@@ -191,6 +191,46 @@ class _Fields:
         """Columns ``<prefix><name>`` by ``<name>`` (the age of each input source)."""
         return {n[len(prefix):]: self[n] for n in self.names if n.startswith(prefix)}
 
+
+
+def load_run(bag: str | os.PathLike[str]) -> Trajectory:
+    """Read a recorded run (a rosbag2 MCAP bag of ``netmrac launch``) into a Trajectory.
+
+    The bag carries its scenario and graph, so the bag alone is enough. Only the rounds that
+    every topic holds are kept.
+
+    Parameters
+    ----------
+    bag : str or Path
+        A bag directory or its ``.mcap`` file.
+
+    Returns
+    -------
+    Trajectory
+        The same fields as :func:`simulate` gives; ``scenario`` is the scenario that ran
+        (``None`` if the bag lacks it), ``meta`` has the recorder's run info (mode, rounds,
+        ...) and ``bag``. Realtime runs add ``extra["age"]`` and ``extra["missed"]``.
+
+    Raises
+    ------
+    ConfigError
+        ``bag`` is not a netmrac bag, or holds no complete round.
+
+    Warns
+    -----
+    netmrac.bag.reader.TruncatedBagWarning
+        The file is cut off; the messages before the damage are used.
+    netmrac.analysis.bag_trajectory.IncompleteRunWarning
+        Topics hold different numbers of rounds; the rounds all of them have are used.
+
+    Examples
+    --------
+    >>> import netmrac as nm
+    >>> traj = nm.load_run("runs/paper_m1/bag")           # doctest: +SKIP
+    >>> traj.meta["mode"], traj.scenario.name              # doctest: +SKIP
+    ('sync', 'paper-m1')
+    """
+    return read_run(bag).trajectory
 
 def _by_round(col: JointStateColumns, period_ns: int) -> tuple[np.ndarray, np.ndarray]:
     """Round numbers k = stamp / Delta (sorted, first sample of a round kept) and their values."""

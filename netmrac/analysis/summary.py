@@ -1,6 +1,6 @@
 """What ``scripts/analyze.py`` reports for a bag: norms, final gains beside theta*, run metadata.
 
-:func:`analyse_bag` reads one bag (:func:`~netmrac.analysis.bag_trajectory.load_run`), cuts the
+:func:`analyse_bag` reads one bag (:func:`~netmrac.analysis.bag_trajectory.read_run`), cuts the
 time window and builds a JSON-ready report of the same shape as ``simulate.py --json``
 (:func:`netmrac.sim.report.norms_report`: ``network``, ``agents``, ``tracking``, ``meta``) plus
 ``complete`` and ``rounds`` (the last round every topic holds against the planned one),
@@ -27,7 +27,7 @@ from netmrac.sim.report import NORM_KEYS, describe, format_rows, norms_report
 from netmrac.sim.trajectory import Trajectory
 
 from netmrac.analysis.bag_checks import RunInfoMismatchWarning
-from netmrac.analysis.bag_trajectory import IncompleteRunWarning, load_run
+from netmrac.analysis.bag_trajectory import IncompleteRunWarning, read_run
 
 FORMATS = ("text", "md", "csv")
 READ_WARNINGS = (TruncatedBagWarning, BagContentWarning, IncompleteRunWarning,
@@ -77,7 +77,7 @@ def analyse_bag(path: str | os.PathLike[str], t0: float | None = None,
     """Read bag ``path`` and report on its samples with ``t0 <= t <= t1``.
 
     ``scenario`` and ``graph`` (files) supply or override the bag's run files
-    (:func:`~netmrac.analysis.bag_trajectory.load_run`).
+    (:func:`~netmrac.analysis.bag_trajectory.read_run`).
 
     Raises
     ------
@@ -87,7 +87,7 @@ def analyse_bag(path: str | os.PathLike[str], t0: float | None = None,
     """
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        run = load_run(path, scenario=scenario, graph=graph)
+        run = read_run(path, scenario=scenario, graph=graph)
     notes = [str(w.message) for w in caught if issubclass(w.category, READ_WARNINGS)]
     for w in caught:
         if not issubclass(w.category, READ_WARNINGS):

@@ -45,7 +45,62 @@ def _echo(progress):
 def launch(scenario, *, mode: str = "sync", group: int = 0, out="runs", domain_id=None,
            window=None, timeout=None, discovery: str = "localhost", rt_priority: int = 0,
            progress="auto"):
-    """See :func:`netmrac.launch`."""
+    """Run the scenario as a distributed ROS 2 system and return the recorded run.
+
+    Exactly what ``netmrac launch`` does (one code path): a leader, the agent processes and a
+    recorder on a free ``ROS_DOMAIN_ID``, the bag and the logs in a new run folder under
+    ``out`` (``<out>/latest`` points to it), ``summary.json`` and ``summary.md`` beside them.
+    Needs ROS 2 (the ``[ros]`` extra).
+
+    Parameters
+    ----------
+    scenario : Scenario, str or Path
+        A :class:`Scenario` (e.g. changed with :meth:`Scenario.with_`; the run folder keeps
+        its file), a shipped name or a scenario file.
+    mode : {"sync", "realtime"}
+        Lockstep rounds (equal to :func:`simulate` to ~1e-9), or wall-clock rounds.
+    group : int
+        Agent nodes per process (``--group``); 0: one process per agent.
+    out : str or Path
+        Folder of the run folders.
+    domain_id : int, optional
+        ROS_DOMAIN_ID; default a free one, reserved for the run.
+    window, timeout : optional
+        Sync mode: rounds the leader may run ahead of the recorder, and s a node waits for a
+        neighbour (``--window``, ``--timeout``).
+    discovery : {"localhost", "subnet"}
+        DDS discovery range.
+    rt_priority : int
+        Realtime: SCHED_FIFO priority of the agents' ticks (0: normal scheduling).
+    progress : "auto", callable or None
+        ``"auto"``: the nodes' lines on stdout as the command prints them (the leader's
+        progress included); a callable ``progress(round, total)`` gets the leader's progress
+        instead of those lines; None: no progress lines (errors still print).
+
+    Returns
+    -------
+    Trajectory
+        The recorded run, as :func:`load_run` reads it; ``traj.run_dir`` is the run folder
+        (``traj.meta["bag"]`` the bag).
+
+    Raises
+    ------
+    ConfigError
+        A bad scenario or option (one line).
+    RunError
+        The run failed (a node failed, diverged or went silent): the message names it and
+        the run folder, which keeps the logs, the bag up to there and ``summary.md``.
+    KeyboardInterrupt
+        Interrupted; the bag is finalised.
+
+    Examples
+    --------
+    >>> import netmrac as nm
+    >>> s = nm.load_scenario("default", duration=0.5).with_(tuner={"gamma": 2.0})
+    >>> ros = nm.launch(s, out="runs")                          # doctest: +SKIP
+    >>> abs(ros.y - nm.simulate(s).y).max() < 1e-9, ros.run_dir.parent.name   # doctest: +SKIP
+    (True, 'runs')
+    """
     from netmrac.launch.run import LaunchOptions
     from netmrac.launch.session import launch_and_keep
 

@@ -1,7 +1,7 @@
 """What a finished run reports about its bag: norms table, realtime misses and ages, losses.
 
 ``netmrac launch`` (and ``scripts/launch.py``) prints :func:`run_summary` after the nodes have
-stopped: the bag is read back with :func:`netmrac.analysis.bag_trajectory.load_run`, so the
+stopped: the bag is read back with :func:`netmrac.analysis.bag_trajectory.read_run`, so the
 table is the one ``netmrac analyze`` would print for it.
 """
 from __future__ import annotations
@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.base.errors import ConfigError
 from netmrac.sim.report import describe, norms_report, norms_table
 
@@ -57,7 +57,7 @@ def run_summary(bag: Path, wall_s: float) -> RunSummary:
     try:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always")
-            run = load_run(bag)
+            run = read_run(bag)
         out.warnings += [str(w.message) for w in caught]
     except ConfigError as exc:
         out.problem = f"the bag cannot be analysed: {exc}"

@@ -459,30 +459,43 @@ def _reference_section(ref: Reference) -> dict[str, Any]:
     return {"kind": "sines", "offset": ref.offset, "components": comps}
 
 
-def load_scenario(path: str | Path, *, graph: str | Path | None = None,
+def load_scenario(path: str | Path, *, graph: "str | Path | Graph | None" = None,
                   duration: float | None = None) -> Scenario:
     """Load and validate a scenario file.
 
     Parameters
     ----------
     path : str or Path
-        A scenario file, or the name of a shipped scenario (``"paper_m1"``, ``"default"``;
-        see :mod:`netmrac.model.shipped`).
-    graph : str or Path, optional
-        A graph file or shipped graph name (``"star_5"``) that replaces the scenario's
-        ``graph:`` (the command line's ``--graph``).
+        A scenario YAML file, or the name of a shipped one (see :func:`shipped_scenarios`),
+        e.g. ``"paper_m1"``.
+    graph : str, Path or Graph, optional
+        Replaces the scenario's graph: a graph file, the name of a shipped graph (see
+        :func:`shipped_graphs`, e.g. ``"star_5"``) or a :class:`Graph` (e.g. from
+        :func:`make_graph`).
     duration : float, optional
-        Replaces ``timing.duration`` (the command line's ``--duration``).
+        Replaces the simulated time T in s.
 
     Returns
     -------
     Scenario
+        Validated: Assumption 1 for every plant and the leader, the graph's checks, timing.
 
     Raises
     ------
     ConfigError
         One line naming the file, the field, the problem and what is allowed.
+
+    Examples
+    --------
+    >>> import netmrac as nm
+    >>> s = nm.load_scenario("paper_m1")
+    >>> s.m, s.tuner.kind, s.timing.duration
+    (1, 'gradient', 20.0)
+    >>> nm.load_scenario("default", graph=nm.path_graph(3), duration=2.0).m
+    3
     """
+    if isinstance(graph, Graph):
+        return load_scenario(path, duration=duration).with_(graph=graph)
     path = shipped.scenario_path(path)
     if graph is not None:
         graph = shipped.graph_path(graph)

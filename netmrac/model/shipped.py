@@ -77,3 +77,35 @@ def scenario_path(name_or_path: str | Path) -> Path:
 def graph_path(name_or_path: str | Path) -> Path:
     """The file of a shipped graph name, or ``name_or_path`` itself when it is a path."""
     return _resolve(name_or_path, GRAPH_DIR)
+
+
+def load_graph(path: str | Path):
+    """Load and validate a graph file.
+
+    Parameters
+    ----------
+    path : str or Path
+        A graph YAML file (``docs/graph-format.md``), or the name of a shipped one (see
+        :func:`shipped_graphs`), e.g. ``"star_5"``.
+
+    Returns
+    -------
+    Graph
+        Checked: rows sum to 1, the network is balanced, the leader reaches every agent and
+        every eigenvalue of L_m has a positive real part (Remarks 1-2).
+
+    Raises
+    ------
+    ConfigError
+        One line naming the file, the field, the problem and what is allowed.
+
+    Examples
+    --------
+    >>> import netmrac as nm
+    >>> g = nm.load_graph("path_5")
+    >>> g.m, [int(q) for q in g.layers]
+    (5, [1, 2, 3, 4, 5])
+    """
+    from netmrac.graph.graph import read_graph
+
+    return read_graph(graph_path(path))

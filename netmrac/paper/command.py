@@ -225,7 +225,7 @@ def verdict_json(results, forms, table_t2: str) -> list[dict]:
 def ros_check(results, out: Path) -> list[str]:
     """Run every cell distributed (sync mode) and compare with the in-process trajectory."""
     # imported here: only --ros needs the launcher and the bag reader
-    from netmrac.analysis.bag_trajectory import load_run
+    from netmrac.analysis.bag_trajectory import read_run
     from netmrac.launch.run import LaunchOptions, launch
 
     lines = []
@@ -240,7 +240,7 @@ def ros_check(results, out: Path) -> list[str]:
         if res.code != 0:
             lines.append(f"{name}: ROS run failed (exit code {res.code}), see {res.run_dir}")
             continue
-        ros = load_run(res.bag).trajectory
+        ros = read_run(res.bag).trajectory
         sim = r.trajectory
         n = min(len(ros.t), len(sim.t))
         diff = {a: float(np.abs(getattr(ros, a)[:n] - getattr(sim, a)[:n]).max()

@@ -203,14 +203,14 @@ def defect_evidence() -> list[str]:
     # 1. Remark 3: constant disturbances are not cancelled by theta = theta*
     steady = {}
     for fin in ("applied", "commanded"):
-        steady[fin] = float(simulate(_frozen(False, fin, "theta_star")).e[-1, 0])
+        steady[fin] = float(simulate(_frozen(False, fin, "theta_star"), progress=None).e[-1, 0])
     star = list(_frozen(True, "applied", "theta_star").agents[0].theta_star)
-    probe = [float(simulate(_frozen(True, "applied", star[:-1] + [b])).e[-1, 0])
+    probe = [float(simulate(_frozen(True, "applied", star[:-1] + [b]), progress=None).e[-1, 0])
              for b in (0.0, 1.0)]
     b_star = -probe[0] / (probe[1] - probe[0])        # e is affine in the frozen bias gain
-    fixed = float(simulate(_frozen(True, "applied", star[:-1] + [b_star])).e[-1, 0])
+    fixed = float(simulate(_frozen(True, "applied", star[:-1] + [b_star]), progress=None).e[-1, 0])
     adapted = simulate(_frozen(False, "commanded", "zeros", gamma=0.95, amplitude=0.0,
-                               duration=60.0))
+                               duration=60.0), progress=None)
     tail = float(np.abs(adapted.e[adapted.t >= 50.0, 0]).max())
     lines.append(
         "Remark 3 (disturbance 'cancelled'): theta = theta* frozen, k = 9, v_u = 5, v_y = 0.5, "
@@ -253,7 +253,7 @@ def defect_evidence() -> list[str]:
     errs = {}
     for name, th_r in (("k_l/k_p = 3", 3.0), ("1/k_p = 1", 1.0)):
         s = _frozen(False, "applied", [th_r, *th[1:]], disturbed=False)
-        errs[name] = float(np.abs(simulate(s).e[-1, 0]))
+        errs[name] = float(np.abs(simulate(s, progress=None).e[-1, 0]))
     lines.append(
         "Lemma 2 (k* = k_p^-1) vs Section 3 (k* = k_l k_p^-1): frozen matching gains without "
         "disturbance, steady |e| = " + ", ".join(f"{v:.3g} with theta_r = {k}"

@@ -54,22 +54,44 @@ def group_key(scenario) -> tuple:
 
 def simulate_batch(scenarios: Sequence, *, errors: str = "raise",
                    summarise: Callable[[Trajectory], Any] | None = None,
-                   progress: Progress | None = None) -> list:
-    """Simulate every scenario; results in input order.
+                   progress="auto") -> list:
+    """Simulate many scenarios in one integration; same results as :func:`simulate`.
+
+    Scenarios that share a controller design, reference, leader and timing advance together
+    (e.g. the cells of a table, a sweep over graphs); to ~1e-12 of :func:`simulate`.
 
     Parameters
     ----------
     scenarios : sequence of Scenario
-    errors : ``"raise"`` (raise the first RunError, like ``simulate``) or ``"return"`` (put the
-        RunError of a diverged scenario in its place).
-    summarise : optional function applied to each Trajectory before it is kept (e.g. its
-        norms), so that long sweeps do not hold every trajectory in memory.
-    progress : optional ``progress(done, total)`` callback, called every few hundred rounds.
+        The runs.
+    errors : {"raise", "return"}
+        ``"raise"``: raise the first :class:`RunError` (like :func:`simulate`);
+        ``"return"``: put the RunError of a diverged scenario in its place.
+    summarise : callable, optional
+        Applied to each Trajectory before it is kept (e.g. ``Trajectory.norms``), so that a
+        long sweep does not hold every trajectory in memory.
+    progress : "auto", callable or None
+        ``"auto"``: a stderr line with the rounds done (over all scenarios) and their rate,
+        once the batch has taken more than 2 s; a callable ``progress(done, total)`` in
+        rounds, called every few hundred rounds; None: nothing.
 
     Returns
     -------
-    list of Trajectory (or ``summarise(trajectory)``) or RunError
+    list
+        In input order: a Trajectory (or ``summarise(trajectory)``) per scenario, or its
+        RunError with ``errors="return"``.
+
+    Examples
+    --------
+    >>> import netmrac as nm
+    >>> s = nm.load_scenario("paper_m1", duration=2.0)
+    >>> runs = nm.simulate_batch([s.with_(tuner={"gamma": g}) for g in (0.5, 0.95)])
+    >>> [type(run).__name__ for run in runs]
+    ['Trajectory', 'Trajectory']
     """
+    from netmrac.base.progress import progress_callback
+
+    progress = progress_callback(progress, "simulate_batch")
     from netmrac.base.errors import ConfigError, quote
     from netmrac.model.scenario import require_scenario
 

@@ -75,13 +75,45 @@ class NetworkSetup:
         return self.scenario.error_form == "laplacian"
 
 
-def simulate(scenario, progress=None) -> Trajectory:
-    """Simulate ``scenario`` in process; raise RunError naming agent and time on divergence.
+def simulate(scenario, *, progress="auto") -> Trajectory:
+    """Simulate the whole network in this process, in the scenario's ``timing.coupling``.
 
-    ``progress(done, total)`` (rounds), if given, is called every few hundred rounds."""
+    Each agent integrates its plant (Eq. 1), filters (Eqs. 14-15) and tuner (Eqs. 22, 33-35)
+    with classical RK4 of step dt. ``sampled`` (the default): over every round of length
+    Delta each agent holds r, y_l and its neighbours' outputs at t_k, which is what a ROS run
+    computes (a sync run equals it to 1e-9). ``continuous``: the paper's network as one ODE,
+    every RK4 stage sees every signal at its own time (in process only).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        From :func:`load_scenario`, possibly changed with :meth:`Scenario.with_`.
+    progress : "auto", callable or None
+        ``"auto"``: a stderr line with the rounds done and their rate, once the run has taken
+        more than 2 s; a callable ``progress(done, total)`` in rounds; None: nothing.
+
+    Returns
+    -------
+    Trajectory
+        Samples at t_k = k Delta, k = 0..K; ``scenario`` attached.
+
+    Raises
+    ------
+    RunError
+        The run diverged; the message names the agent and the time.
+
+    Examples
+    --------
+    >>> import netmrac as nm
+    >>> traj = nm.simulate(nm.load_scenario("paper_m1"))
+    >>> round(traj.norms()["network"]["l2_sampled"], 2)
+    77.19
+    """
+    from netmrac.base.progress import progress_callback
     from netmrac.model.scenario import require_scenario
 
     tm = require_scenario(scenario, "simulate").timing
+    progress = progress_callback(progress, "simulate")
     net = NetworkSetup.of(scenario)
     K = tm.rounds
     Q = np.empty((K + 1, net.fs.nq))

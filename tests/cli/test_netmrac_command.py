@@ -11,7 +11,7 @@ import yaml
 
 import netmrac
 from netmrac.cli.main import COMMANDS
-from netmrac.graph.graph import load_graph
+from netmrac.graph.graph import read_graph
 
 pytestmark = pytest.mark.system
 
@@ -87,7 +87,7 @@ def test_graph_prints_a_valid_graph(tmp_path: Path) -> None:
     assert res.returncode == 0, res.stderr
     path = tmp_path / "star.yaml"
     path.write_text(res.stdout)
-    graph = load_graph(path)
+    graph = read_graph(path)
     assert graph.m == 5 and graph.name == "star-5"
 
 

@@ -49,14 +49,14 @@ def test_the_paper_cell_and_its_plots(tmp_path: Path) -> None:
 @pytest.mark.skipif(importlib.util.find_spec("rclpy") is None, reason="needs rclpy")
 def test_a_ros_sync_run_equals_the_in_process_simulation(tmp_path: Path) -> None:
     """m = 3 on a star for 1 s through real nodes (sync mode) = simulate, to 1e-9."""
-    from netmrac.analysis.bag_trajectory import load_run
+    from netmrac.analysis.bag_trajectory import read_run
     from netmrac.launch.run import LaunchOptions, launch
     from netmrac.sim.network import simulate
 
     scenario = nm.load_scenario("default", graph=nm.star_graph(3), duration=1.0)
     result = launch(scenario, LaunchOptions(out=tmp_path / "runs"))
     assert result.code == 0, result.failures
-    run = load_run(result.bag).trajectory
+    run = read_run(result.bag).trajectory
     ref = simulate(scenario)
     assert len(run.t) == scenario.timing.rounds + 1
     for name in ("y", "e", "u", "theta", "y_leader", "r"):

@@ -167,6 +167,6 @@ def test_services_run_like_compose_up_with_host_network(tmp_path: Path) -> None:
     assert (bag / "metadata.yaml").is_file() and list(bag.glob("*.mcap"))
     assert list((directory / "out" / "logs").iterdir()), "ROS_LOG_DIR out/logs was not used"
 
-    from netmrac.analysis.bag_trajectory import load_run
-    run = load_run(bag)
+    from netmrac.analysis.bag_trajectory import read_run
+    run = read_run(bag)
     assert len(run.trajectory.t) == 51

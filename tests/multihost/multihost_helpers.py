@@ -123,12 +123,12 @@ def single_bag(out: Path) -> Path:
 
 def assert_bag_equals_in_process(bag: Path, scenario) -> None:
     """Every signal of the bag equals the in-process simulation; one message per topic and round."""
-    from netmrac.analysis.bag_trajectory import load_run
+    from netmrac.analysis.bag_trajectory import read_run
     from netmrac.bag.reader import read_topics
     from netmrac.sim.network import simulate
     from netmrac.wire import run_topics
 
-    run = load_run(bag)
+    run = read_run(bag)
     ref = simulate(scenario)
     for name in ("y", "e", "u", "theta", "y_leader", "r"):
         np.testing.assert_allclose(getattr(run.trajectory, name), getattr(ref, name),

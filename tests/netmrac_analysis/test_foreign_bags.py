@@ -21,7 +21,7 @@ import yaml
 import netmrac.bag
 from rosbags_convert import convert
 from netmrac.analysis.bag_checks import RunInfoMismatchWarning
-from netmrac.analysis.bag_trajectory import IncompleteRunWarning, load_run
+from netmrac.analysis.bag_trajectory import IncompleteRunWarning, read_run
 from netmrac.analysis.summary import analyse_bag
 from netmrac.analysis.synthetic import write_bag_from_trajectory
 from netmrac.bag import BagContentWarning, BagWriter
@@ -101,11 +101,11 @@ def test_converted_bags_analyse_to_the_original_norms(made, name: str, storage: 
     bag = netmrac.bag.open_bag(made[name])
     assert bag.storage == storage and bag.attachments() == {}
     with pytest.raises(ConfigError, match="lacks the run files scenario.yaml, graph.yaml"):
-        load_run(bag)
-    original = load_run(made["original"])
+        read_run(bag)
+    original = read_run(made["original"])
     with warnings.catch_warnings():
         warnings.simplefilter("error")          # complete, consistent: nothing to warn about
-        run = load_run(made[name], scenario=made["scenario"])
+        run = read_run(made[name], scenario=made["scenario"])
     assert run.rounds == {"complete": True, "recorded": 60, "planned": 60}
     np.testing.assert_allclose(run.trajectory.y, original.trajectory.y, rtol=REL_TOL)
     assert_same_norms(run, original)
@@ -123,11 +123,11 @@ def test_sqlite_bag_reads_like_the_mcap_original(made) -> None:
 
 
 def test_supplied_files_override_the_attached_ones(made) -> None:
-    run = load_run(made["original"], graph=GRAPHS / "star_5.yaml")
+    run = read_run(made["original"], graph=GRAPHS / "star_5.yaml")
     assert run.scenario.graph.name == "star-5"
     with pytest.raises(ConfigError, match=r"path_5.yaml: weights: of graph path-5 do not "
                                           r"match the run: e_\d by Eq. 3"):
-        load_run(made["original"], graph=GRAPHS / "path_5.yaml")
+        read_run(made["original"], graph=GRAPHS / "path_5.yaml")
 
 
 def test_a_swapped_graph_attachment_is_refused(made, tmp_path: Path) -> None:
@@ -137,7 +137,7 @@ def test_a_swapped_graph_attachment_is_refused(made, tmp_path: Path) -> None:
         GRAPH_ATTACHMENT: (GRAPHS / "cyclic_5.yaml").read_bytes()})
     with pytest.raises(ConfigError, match=r"attachment graph.yaml: weights: of graph cyclic-5 "
                                           "do not match the run"):
-        load_run(forged)
+        read_run(forged)
 
 
 @pytest.mark.parametrize("extra", ["/agent_6/state", "/agent_0/state"])
@@ -145,22 +145,22 @@ def test_an_extra_agent_topic_is_refused(made, tmp_path: Path, extra: str) -> No
     bag = rewrite(made["original"], tmp_path / "extra", copies={extra: "/agent_5/state"})
     with pytest.raises(ConfigError, match=f"{extra}: belongs to no agent of graph star-5 "
                                           r"\(m = 5"):
-        load_run(bag)
+        read_run(bag)
 
 
 def test_another_m_or_delta_is_refused(made, tmp_path: Path) -> None:
     with pytest.raises(ConfigError, match="belongs to no agent of graph star-3"):
-        load_run(made["sqlite"], scenario=made["scenario"], graph=GRAPHS / "star_3.yaml")
+        read_run(made["sqlite"], scenario=made["scenario"], graph=GRAPHS / "star_3.yaml")
     with pytest.raises(ConfigError, match="/agent_6/state, .*is not in the bag, but graph "
                                           "random-9"):
-        load_run(made["sqlite"], scenario=made["scenario"], graph=GRAPHS / "random_9.yaml")
+        read_run(made["sqlite"], scenario=made["scenario"], graph=GRAPHS / "random_9.yaml")
     data = yaml.safe_load(made["scenario"].read_text())
     data["timing"]["delta"] = 0.001
     other = tmp_path / "delta.yaml"
     other.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError, match=r"delta: is 0.001 s in the scenario .* but the "
                                           r"recorded stamps of /leader/r are 0.005 s apart"):
-        load_run(made["sqlite"], scenario=other)
+        read_run(made["sqlite"], scenario=other)
 
 
 def test_garbage_run_info_is_one_line(made, tmp_path: Path) -> None:
@@ -168,11 +168,11 @@ def test_garbage_run_info_is_one_line(made, tmp_path: Path) -> None:
     bag = rewrite(made["original"], tmp_path / "bad_info", run_info={**info, "rounds": "many"})
     with pytest.raises(ConfigError, match=r"metadata netmrac.rounds: is 'many' \(allowed: a "
                                           r"whole number in 1\.\.100000000"):
-        load_run(bag)
+        read_run(bag)
     huge = rewrite(made["original"], tmp_path / "huge_m", run_info={**info, "m": "1000000000"})
     with pytest.raises(ConfigError, match=r"metadata netmrac.m: is '1000000000' \(allowed: a "
                                           r"whole number in 1\.\.1000"):
-        load_run(huge)
+        read_run(huge)
 
 
 def test_garbage_metadata_yaml(made, tmp_path: Path) -> None:
@@ -180,7 +180,7 @@ def test_garbage_metadata_yaml(made, tmp_path: Path) -> None:
     (copy / "metadata.yaml").write_bytes(b"\xff\xfe garbage \x00\x01")
     with pytest.warns(BagContentWarning, match="metadata.yaml: is not YAML .* reading "
                                                "original_0.mcap alone"):
-        run = load_run(copy)
+        run = read_run(copy)
     assert run.rounds["complete"]
     sqlite = shutil.copytree(made["sqlite"], tmp_path / "sqlite")
     (sqlite / "metadata.yaml").write_text("rosbag2_bagfile_information: [1, 2]\n")
@@ -193,10 +193,10 @@ def test_realtime_sources_must_be_the_graphs(tmp_path: Path) -> None:
                              graph=GRAPHS / "cyclic_5.yaml", duration=0.05)
     bag = write_bag_from_trajectory(simulate(scenario), scenario, tmp_path / "rt",
                                     mode="realtime")
-    assert load_run(bag).trajectory.meta["mode"] == "realtime"
+    assert read_run(bag).trajectory.meta["mode"] == "realtime"
     with pytest.raises(ConfigError, match=r"path_5.yaml: agent \d: hears .* in graph path-5, "
                                           "but the run recorded its inputs from"):
-        load_run(bag, graph=GRAPHS / "path_5.yaml")
+        read_run(bag, graph=GRAPHS / "path_5.yaml")
 
 
 @pytest.mark.filterwarnings("ignore::netmrac.bag.TruncatedBagWarning",
@@ -208,7 +208,7 @@ def test_a_cut_off_run_is_incomplete(made, tmp_path: Path) -> None:
     (cut / "cut_0.mcap").write_bytes(data[:int(len(data) * 0.6)])
     with pytest.warns(IncompleteRunWarning, match="the run is incomplete: its last complete "
                                                   r"round is \d+ \(t = .* of the 60 planned"):
-        load_run(cut)
+        read_run(cut)
     a = analyse_bag(cut)            # collects the warnings for the report
     assert any("the run is incomplete" in note for note in a.report["meta"]["warnings"])
     assert a.report["complete"] is False
@@ -232,8 +232,8 @@ def test_an_attached_scenario_that_contradicts_the_run_info_warns(made, tmp_path
         SCENARIO_ATTACHMENT: yaml.safe_dump(data).encode(),
         GRAPH_ATTACHMENT: attached[GRAPH_ATTACHMENT]})
     with pytest.warns(RunInfoMismatchWarning, match=f"run info says {re.escape(said)}"):
-        run = load_run(forged)
-    np.testing.assert_array_equal(run.trajectory.y, load_run(made["original"]).trajectory.y)
+        run = read_run(forged)
+    np.testing.assert_array_equal(run.trajectory.y, read_run(made["original"]).trajectory.y)
 
 
 def _file_compressed(sqlite: Path, dst: Path, frame: bytes | None = None) -> Path:
@@ -259,8 +259,8 @@ def _file_compressed(sqlite: Path, dst: Path, frame: bytes | None = None) -> Pat
 
 def test_a_file_compressed_bag_analyses_to_the_original_norms(made, tmp_path: Path) -> None:
     bag = _file_compressed(made["sqlite"], tmp_path / "zstd")
-    run = load_run(bag, scenario=made["scenario"])
-    assert_same_norms(run, load_run(made["original"]))
+    run = read_run(bag, scenario=made["scenario"])
+    assert_same_norms(run, read_run(made["original"]))
 
 
 @pytest.mark.parametrize("frame, phrase", [
@@ -273,7 +273,7 @@ def test_a_compressed_storage_is_checked_before_it_is_inflated(made, tmp_path: P
     """rosbags would inflate the file into TMPDIR: what it claims is checked against its size."""
     bag = _file_compressed(made["sqlite"], tmp_path / "bomb", frame)
     with pytest.raises(ConfigError, match=re.escape(phrase)):
-        load_run(bag, scenario=made["scenario"])
+        read_run(bag, scenario=made["scenario"])
 
 
 def test_a_zstd_frame_that_hides_its_size_is_refused(made, tmp_path: Path) -> None:
@@ -282,4 +282,4 @@ def test_a_zstd_frame_that_hides_its_size_is_refused(made, tmp_path: Path) -> No
     hidden = zstandard.ZstdCompressor(write_content_size=False).compress(b"\0" * 1000)
     bag = _file_compressed(made["sqlite"], tmp_path / "hidden", hidden)
     with pytest.raises(ConfigError, match="does not state its size"):
-        load_run(bag, scenario=made["scenario"])
+        read_run(bag, scenario=made["scenario"])

@@ -20,7 +20,7 @@ import pytest
 import yaml
 
 import netmrac.bag
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.model.scenario import load_scenario
 from netmrac.sim.network import simulate
 from netmrac.sim.norms import trajectory_norms
@@ -126,7 +126,7 @@ def test_rosbags_reads_the_samples_netmrac_reads(recorded: Recorded) -> None:
 
 def test_bag_norms_equal_the_in_process_simulation(recorded: Recorded) -> None:
     scenario = load_scenario(recorded.scenario_file, duration=DURATION)
-    run = load_run(recorded.bag)
+    run = read_run(recorded.bag)
     sim = simulate(scenario)
     _assert_close(trajectory_norms(run.trajectory), trajectory_norms(sim))
     np.testing.assert_allclose(run.trajectory.theta, sim.theta, rtol=REL_TOL, atol=1e-12)

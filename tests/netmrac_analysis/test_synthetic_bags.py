@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import netmrac.bag
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.analysis.synthetic import write_bag_from_trajectory
 from netmrac.base.errors import ConfigError
 from netmrac.model.scenario import load_scenario
@@ -39,7 +39,7 @@ def test_round_trip_is_exact(tmp_path: Path, graph: str, mode: str, error_form: 
     topics = netmrac.bag.read_topics(bag)
     assert list(topics) == run_topics(scenario.m, error_form == "laplacian", mode == "sync")
     assert {t.message_count for t in topics.values()} == {len(traj.t)}
-    run = load_run(bag)
+    run = read_run(bag)
     for name in FIELDS:
         np.testing.assert_array_equal(getattr(run.trajectory, name), getattr(traj, name), name)
     assert trajectory_norms(run.trajectory) == trajectory_norms(traj)

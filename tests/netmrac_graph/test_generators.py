@@ -8,7 +8,7 @@ import pytest
 
 from netmrac.base.errors import ConfigError
 from netmrac.graph.generators import TOPOLOGIES, make_graph, random_layered_graph
-from netmrac.graph.graph import LEADER, graph_from_dict, load_graph
+from netmrac.graph.graph import LEADER, graph_from_dict, read_graph
 
 ROOT = Path(__file__).resolve().parents[2]
 SEEDS = [0, 1, 2, 7, 42]
@@ -81,7 +81,7 @@ def test_random_layers_and_weights(m, seed):
 def test_random_is_seeded():
     assert random_layered_graph(9, seed=3) == random_layered_graph(9, seed=3)
     assert len({str(random_layered_graph(9, seed=s).weights) for s in SEEDS}) > 1
-    assert random_layered_graph(9, seed=0) == load_graph(ROOT / "netmrac/data/graphs/random_9.yaml")
+    assert random_layered_graph(9, seed=0) == read_graph(ROOT / "netmrac/data/graphs/random_9.yaml")
 
 
 @pytest.mark.parametrize("call, field", [
@@ -110,7 +110,7 @@ def test_cli_output_loads_back(tmp_path, args):
     assert out.returncode == 0, out.stderr
     (tmp_path / "g.yaml").write_text(out.stdout)
     seed = int(args[3]) if len(args) > 2 else 0
-    assert load_graph(tmp_path / "g.yaml") == make_graph(args[0], int(args[1]), seed=seed)
+    assert read_graph(tmp_path / "g.yaml") == make_graph(args[0], int(args[1]), seed=seed)
 
 
 @pytest.mark.system
@@ -118,7 +118,7 @@ def test_cli_writes_file(tmp_path):
     target = tmp_path / "c.yaml"
     out = run_cli("cyclic", "4", "-o", str(target))
     assert out.returncode == 0 and out.stdout == f"wrote {target}\n" and out.stderr == ""
-    assert load_graph(target) == make_graph("cyclic", 4)
+    assert read_graph(target) == make_graph("cyclic", 4)
 
 
 @pytest.mark.system
@@ -128,7 +128,7 @@ def test_cli_quiet_writes_nothing_on_stdout(tmp_path, where):
     args = ["path", "3", "-o", str(target)]
     out = run_cli(*(["-q", *args] if where == "before" else [*args, "-q"]))
     assert out.returncode == 0 and out.stdout == "" and out.stderr == ""
-    assert load_graph(target) == make_graph("path", 3)
+    assert read_graph(target) == make_graph("path", 3)
 
 
 @pytest.mark.parametrize("args, phrase", [

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from netmrac.graph.generators import cyclic_graph, path_graph, star_graph
-from netmrac.graph.graph import LEADER, Graph, dump_graph_yaml, graph_from_dict, load_graph, save_graph
+from netmrac.graph.graph import LEADER, Graph, dump_graph_yaml, graph_from_dict, read_graph, save_graph
 
 GRAPHS_DIR = Path(__file__).resolve().parents[2] / "netmrac" / "data" / "graphs"
 SHIPPED = {"star_5": "star-5", "star_3": "star-3", "cyclic_5": "cyclic-5", "path_5": "path-5",
@@ -33,7 +33,7 @@ def test_path_3_matrices_by_hand():
 
 
 def test_single_agent_is_classic_mrac():
-    g = load_graph(GRAPHS_DIR / "single_1.yaml")
+    g = read_graph(GRAPHS_DIR / "single_1.yaml")
     np.testing.assert_allclose(g.laplacian, [[1.0]])
     np.testing.assert_allclose(g.leader_weights, [1.0])
     assert g.layers.tolist() == [1] and g.in_neighbours(1) == [] and g.out_neighbours(1) == []
@@ -69,21 +69,21 @@ def test_layers_dtype_is_int():
 
 @pytest.mark.parametrize("stem", sorted(SHIPPED))
 def test_shipped_files_load(stem):
-    g = load_graph(GRAPHS_DIR / f"{stem}.yaml")
+    g = read_graph(GRAPHS_DIR / f"{stem}.yaml")
     assert g.name == SHIPPED[stem]
     assert g.source.endswith(f"{stem}.yaml")
     assert np.all(np.linalg.eigvals(g.laplacian).real > 0)
 
 
 def test_shipped_files_match_their_generator():
-    assert load_graph(GRAPHS_DIR / "star_5.yaml") == star_graph(5)
-    assert load_graph(GRAPHS_DIR / "path_5.yaml") == path_graph(5)
+    assert read_graph(GRAPHS_DIR / "star_5.yaml") == star_graph(5)
+    assert read_graph(GRAPHS_DIR / "path_5.yaml") == path_graph(5)
 
 
 def test_round_trip_through_file(tmp_path):
     g = star_graph(5)
     save_graph(g, tmp_path / "g.yaml")
-    back = load_graph(tmp_path / "g.yaml")
+    back = read_graph(tmp_path / "g.yaml")
     assert back == g and back.source == str(tmp_path / "g.yaml")
     assert graph_from_dict(g.to_dict(), "dict") == g
 

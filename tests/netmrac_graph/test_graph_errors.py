@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 from netmrac.base.errors import ConfigError
-from netmrac.graph.graph import _check_balanced, load_graph
+from netmrac.graph.graph import _check_balanced, read_graph
 
 GOOD_ROWS = "  1: {leader: 0.5, 2: 0.5}\n  2: {leader: 0.5, 1: 0.5}\n"
 
@@ -64,7 +64,7 @@ def test_bad_graph_file(tmp_path, text, field, phrase):
     path = tmp_path / "bad_graph.yaml"
     path.write_text(text)
     with pytest.raises(ConfigError) as info:
-        load_graph(path)
+        read_graph(path)
     message = str(info.value)
     assert message.startswith(f"{path}: ") and "\n" not in message
     assert info.value.field == field and (not field or f": {field}: " in message)
@@ -73,7 +73,7 @@ def test_bad_graph_file(tmp_path, text, field, phrase):
 
 def test_missing_file(tmp_path):
     with pytest.raises(ConfigError, match="nope.yaml: graph file does not exist"):
-        load_graph(tmp_path / "nope.yaml")
+        read_graph(tmp_path / "nope.yaml")
 
 
 def test_unbalanced_matrices_are_rejected():

@@ -101,10 +101,10 @@ def _node_output(run_dir: Path) -> str:
 
 
 def _numbers_unchanged(case_run: Path, tmp_path: Path) -> bool:
-    from netmrac.analysis.bag_trajectory import load_run
+    from netmrac.analysis.bag_trajectory import read_run
     from netmrac.sim.network import simulate
 
-    run = load_run(case_run / "bag")
+    run = read_run(case_run / "bag")
     ref = simulate(load_scenario(next(tmp_path.glob("test-*.yaml"))))
     return np.allclose(run.trajectory.y, ref.y, rtol=1e-9, atol=1e-12)
 

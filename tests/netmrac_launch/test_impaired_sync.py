@@ -4,7 +4,7 @@ import pytest
 import yaml
 from runtime_helpers import write_case
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.model.scenario import load_scenario
 from netmrac.launch.run import LaunchOptions, launch
 from netmrac.sim.network import simulate
@@ -26,7 +26,7 @@ def test_impaired_sync_run_equals_in_process(tmp_path, error):
     assert not np.allclose(ref.y, plain.y)          # the impairments do change the run
     result = launch(scenario, LaunchOptions(out=tmp_path / "runs"))
     assert result.code == 0
-    run = load_run(result.bag).trajectory
+    run = read_run(result.bag).trajectory
     for name in ("y", "e", "u", "theta"):
         np.testing.assert_allclose(getattr(run, name), getattr(ref, name), rtol=1e-9,
                                    atol=1e-12, err_msg=name)
@@ -40,7 +40,7 @@ def test_realtime_run_with_lossy_delayed_links_reports_drops_and_ages(tmp_path):
     scenario = load_scenario(path)
     result = launch(scenario, LaunchOptions(mode="realtime", out=tmp_path / "runs"))
     assert result.code == 0
-    traj = load_run(result.bag).trajectory
+    traj = read_run(result.bag).trajectory
     drops = traj.extra["drops"]
     assert set(drops) == {1, 2, 3} and set(drops[1]) == {"leader", "2", "3"}
     total = sum(int(v[-1]) for per in drops.values() for v in per.values())

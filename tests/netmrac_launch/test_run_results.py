@@ -96,7 +96,7 @@ def test_nm_launch_is_the_function_after_the_subpackage_is_imported():
     import netmrac.launch.run  # noqa: F401
     from netmrac.launch import api  # noqa: F401
 
-    assert callable(nm.launch) and nm.launch.__module__ == "netmrac"
+    assert nm.launch is api.launch                       # one function, re-exported
     assert "Examples" in nm.launch.__doc__
 
 
@@ -110,3 +110,19 @@ def test_analyze_reads_a_bag_once_when_latest_names_it_again(tmp_path):
     bags = sorted(str(p) for p in (tmp_path / "runs").glob("*/bag"))
     assert len(bags) == 3
     assert _distinct(bags) == [str(tmp_path / "runs" / n / "bag") for n in ("run-1", "run-2")]
+
+
+def test_the_facade_re_exports_one_function_per_public_name():
+    """Each public name of ``netmrac`` is the function of its layer, with its docstring."""
+    import netmrac.analysis.bag_trajectory
+    import netmrac.model.scenario
+    import netmrac.model.shipped
+    import netmrac.sim.batch
+    import netmrac.sim.network
+
+    home = {"load_scenario": netmrac.model.scenario, "load_graph": netmrac.model.shipped,
+            "simulate": netmrac.sim.network, "simulate_batch": netmrac.sim.batch,
+            "load_run": netmrac.analysis.bag_trajectory}
+    for name, module in home.items():
+        assert getattr(nm, name) is getattr(module, name), name
+        assert "Parameters" in getattr(nm, name).__doc__, name

@@ -9,7 +9,7 @@ import pytest
 import yaml
 from runtime_helpers import ROOT, write_case
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.bag.reader import read_topics
 from netmrac.model.scenario import load_scenario
 from netmrac.launch.domains import reserve_domain
@@ -26,7 +26,7 @@ def test_realtime_run_completes_and_records_ages(tmp_path):
     scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.5, delta=0.01))
     result = launch(scenario, LaunchOptions(mode="realtime", out=tmp_path / "runs"))
     assert result.code == 0
-    traj = load_run(result.bag).trajectory
+    traj = read_run(result.bag).trajectory
     assert len(traj.t) >= 0.9 * (scenario.timing.rounds + 1)
     ages = traj.extra["age"]
     assert set(ages) == {1, 2, 3}
@@ -58,7 +58,7 @@ def test_a_grouped_realtime_run_ticks_once_per_process(tmp_path, group):
     topics = read_topics(result.bag)
     assert {t: info.message_count for t, info in topics.items()} == \
         {t: scenario.timing.rounds + 1 for t in run_topics(4, True, clock=False)}
-    traj = load_run(result.bag).trajectory
+    traj = read_run(result.bag).trajectory
     ages, missed = traj.extra["age"], traj.extra["missed"]
     # ring 1-2-3-4-1: agent 1 hears 2 (its own process) and 4 (its own with --group 4 only)
     own, other = ages[1]["2"], ages[1]["4"]
@@ -133,7 +133,7 @@ def test_nodes_started_by_hand_from_params_files(tmp_path):
                     p.kill()
                     p.wait()
     assert [p.returncode for p in procs] == [0, 0, 0, 0], outs
-    np.testing.assert_allclose(load_run(bag).trajectory.y, simulate(scenario).y, rtol=1e-9)
+    np.testing.assert_allclose(read_run(bag).trajectory.y, simulate(scenario).y, rtol=1e-9)
 
 
 def test_launcher_exits_non_zero_naming_a_diverging_agent(tmp_path, capfd):
@@ -145,7 +145,7 @@ def test_launcher_exits_non_zero_naming_a_diverging_agent(tmp_path, capfd):
     assert "diverged" in err and "agent_" in err and "t = " in err
     import re
     t_fail = float(re.search(r"t = ([0-9.e+-]+) s", err).group(1))
-    run = load_run(result.bag)        # the bag is readable up to the failure
+    run = read_run(result.bag)        # the bag is readable up to the failure
     assert run.trajectory.t[-1] >= t_fail - 2 * scenario.timing.delta
 
 
@@ -170,5 +170,5 @@ def test_ctrl_c_leaves_a_readable_bag(tmp_path):
     assert proc.returncode == 130, "".join(lines) + rest
     bags = [b for b in (tmp_path / "runs").glob("*/bag") if b.parent.name != "latest"]
     assert len(bags) == 1 and (bags[0] / "metadata.yaml").exists()
-    assert len(load_run(bags[0]).trajectory.t) > 10
+    assert len(read_run(bags[0]).trajectory.t) > 10
     assert "network" in rest        # the summary table was printed

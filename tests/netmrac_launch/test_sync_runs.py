@@ -6,7 +6,7 @@ import pytest
 import yaml
 from runtime_helpers import write_case
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.bag.reader import read_topics
 from netmrac.model.scenario import load_scenario
 from netmrac.launch.run import LaunchOptions, launch
@@ -32,7 +32,7 @@ def assert_run_equals_in_process(result, scenario):
     """Exit 0, the recorded run equals the in-process simulation to 1e-9, and every topic
     holds one message per round, none skipped or duplicated."""
     assert result.code == 0
-    run = load_run(result.bag)
+    run = read_run(result.bag)
     ref = simulate(scenario)
     for name in ("y", "e", "u", "theta", "y_leader", "r"):
         np.testing.assert_allclose(getattr(run.trajectory, name), getattr(ref, name),
@@ -72,7 +72,7 @@ def test_bag_reads_the_same_with_rosbags_and_mcap_ros2(tmp_path):
     scenario = load_scenario(write_case(tmp_path, "star", 3, duration=0.1))
     result = launch(scenario, LaunchOptions(out=tmp_path / "runs"))
     assert result.code == 0
-    ours = load_run(result.bag).trajectory
+    ours = read_run(result.bag).trajectory
     with AnyReader([Path(result.bag)]) as reader:
         conns = [c for c in reader.connections if c.topic == "/agent_2/state"]
         rb = [reader.deserialize(raw, c.msgtype) for c, _, raw in reader.messages(conns)]

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from fault_helpers import Launcher, node_pid, write_case
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.model.defaults import DIVERGENCE_BOUND
 from netmrac.model.scenario import load_scenario
 from netmrac.launch.run import LaunchOptions, launch
@@ -33,7 +33,7 @@ def _noticed_first(text: str, name: str) -> None:
 def _load(bag):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")     # IncompleteRunWarning / TruncatedBagWarning
-        return load_run(bag)
+        return read_run(bag)
 
 
 def _kill_mid_run(tmp_path, needle: str, name: str):
@@ -125,7 +125,7 @@ def test_recorder_killed_stops_the_run(tmp_path):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            traj = load_run(bags[0]).trajectory
+            traj = read_run(bags[0]).trajectory
         except ConfigError as exc:
             assert "empty bag" in str(exc), exc
             return

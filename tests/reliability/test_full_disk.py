@@ -9,7 +9,7 @@ import warnings
 import pytest
 from fault_helpers import write_case
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.launch.run import LaunchOptions, launch
 from netmrac.model.scenario import load_scenario
 
@@ -42,5 +42,5 @@ def test_full_disk_stops_the_run_with_one_line_and_a_readable_bag(tmp_path, smal
     assert "Traceback" not in out + err
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")          # the bag could not be closed: "not closed"
-        traj = load_run(result.bag).trajectory
+        traj = read_run(result.bag).trajectory
     assert len(traj.t) > 100

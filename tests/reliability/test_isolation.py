@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from fault_helpers import Launcher, children, write_case
 
-from netmrac.analysis.bag_trajectory import load_run
+from netmrac.analysis.bag_trajectory import read_run
 from netmrac.launch import reserve_domain
 from netmrac.model.scenario import load_scenario
 from netmrac.sim.network import simulate
@@ -101,7 +101,7 @@ def test_parallel_runs_are_isolated_and_a_used_domain_is_refused(tmp_path):
         _check_environment(recorded, domain, run_dir)
         with warnings.catch_warnings():
             warnings.simplefilter("error")              # complete: no IncompleteRunWarning
-            traj = load_run(run_dir / "bag").trajectory
+            traj = read_run(run_dir / "bag").trajectory
         # nobody heard another run: each run is exactly its solo (in-process) result
         assert len(traj.t) == scenario.timing.rounds + 1
         np.testing.assert_allclose(traj.y, reference.y, rtol=1e-9, atol=1e-12)

@@ -50,10 +50,10 @@ def _ended_early(bag, reason: str):
     assert record.early and not record.complete, record
     assert reason in record.reason, record
     assert 0 <= record.round < record.planned_rounds == 12000, record
-    from netmrac.analysis.bag_trajectory import IncompleteRunWarning, load_run
+    from netmrac.analysis.bag_trajectory import IncompleteRunWarning, read_run
     with warnings.catch_warnings(record=True) as caught:     # analyze warns, naming why
         warnings.simplefilter("always")
-        load_run(bag)
+        read_run(bag)
     said = [str(w.message) for w in caught if issubclass(w.category, IncompleteRunWarning)]
     assert any("incomplete" in s and reason in s for s in said), said
     return record

@@ -199,7 +199,7 @@ def test_ros2_run_finds_the_executables_and_they_use_the_installed_code(install:
 @pytest.mark.ros
 def test_installed_nodes_run_a_scenario(install: Path, tmp_path: Path, scenario_file) -> None:
     """recorder, agent and leader from lib/netmrac/ on a private domain: a complete bag."""
-    from netmrac.analysis.bag_trajectory import load_run
+    from netmrac.analysis.bag_trajectory import read_run
     from netmrac.model.scenario import load_scenario
     from netmrac.launch import (ChildSpec, Supervisor, child_environment, cleanup_shm,
                                 reserve_domain, snapshot_shm)
@@ -238,7 +238,7 @@ def test_installed_nodes_run_a_scenario(install: Path, tmp_path: Path, scenario_
     cleanup_shm(shm_before)
     assert finished and codes == {"recorder": 0, "agent_1": 0, "leader": 0}, output
     assert "READY agent_1" in output["agent_1"] and "READY recorder" in output["recorder"]
-    trajectory = load_run(bag).trajectory
+    trajectory = read_run(bag).trajectory
     assert len(trajectory.t) == scenario.timing.rounds + 1
 
 
@@ -246,7 +246,7 @@ def test_installed_nodes_run_a_scenario(install: Path, tmp_path: Path, scenario_
 def test_the_installed_command_launches_an_experiment(install: Path, tmp_path: Path) -> None:
     """``netmrac launch`` from lib/netmrac/, outside the checkout: its own domain, processes
     and recorder, all from the install; the bag it writes is the in-process simulation."""
-    from netmrac.analysis.bag_trajectory import load_run
+    from netmrac.analysis.bag_trajectory import read_run
     from netmrac.model.scenario import load_scenario
     from netmrac.sim.network import simulate
 
@@ -259,7 +259,7 @@ def test_the_installed_command_launches_an_experiment(install: Path, tmp_path: P
     assert (tmp_path / "runs" / "latest").resolve() == run_dir.resolve()
     logged = (run_dir / "logs").rglob("*")
     assert not any("Traceback" in p.read_text(errors="replace") for p in logged if p.is_file())
-    ran = load_run(run_dir / "bag").trajectory
+    ran = read_run(run_dir / "bag").trajectory
     np.testing.assert_allclose(ran.y, simulate(load_scenario("paper_m1", duration=0.05)).y,
                                rtol=1e-9, atol=1e-12)
 
