@@ -1,30 +1,53 @@
-"""The package's layers import one way, and no module imports itself through a cycle.
+"""The package's layers import one way, as ``docs/architecture.md`` draws them.
 
 Every ``import`` and ``from … import`` in every module of ``netmrac`` counts, including those
 inside functions (an import moved into a function to dodge a cycle is still a dependency).
-The declared order is the one of ``docs/architecture.md``::
-
-    base ← graph ← model ← wire ← {agent, leader} ← sim ← bag ← analysis ← launch ← paper ← cli
-
-A module may import its own layer and the layers to its left; ``agent`` and ``leader`` are
-siblings and do not import each other. The package root (``netmrac/__init__.py``, the public
-API, and ``netmrac/__main__.py``) stands above everything and nothing imports it.
+The declared order is the one drawn in ``docs/architecture.md`` ("The order"): a layer may
+import itself and what it builds on, directly or through another layer; the drawing is the
+transitive reduction of the real imports (every arrow used, none implied by others). The
+module table of the same page ("Modules, and where ROS is imported") names every module and
+where it imports ROS. The package root (``netmrac/__init__.py``, the public API, and
+``netmrac/__main__.py``) stands above everything and nothing imports it.
 """
 from __future__ import annotations
 
 import ast
 import os
+import re
 from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parents[1] / "netmrac"
-
-LAYERS = ["base", "graph", "model", "wire", "node", ("agent", "leader"), "sim", "bag", "analysis",
-          "launch", "paper", "cli"]
-RANK = {name: rank for rank, entry in enumerate(LAYERS)
-        for name in (entry if isinstance(entry, tuple) else (entry,))}
+ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = ROOT / "netmrac"
+DOC = (ROOT / "docs" / "architecture.md").read_text()
 ROOT_MODULES = {"netmrac", "netmrac.__main__"}
+ROS_ROOTS = {"rclpy", "std_msgs", "sensor_msgs", "rosgraph_msgs", "builtin_interfaces",
+             "rcl_interfaces", "rosidl_runtime_py", "rosbag2_py"}
+
+
+def _declared_order() -> dict[str, set[str]]:
+    """layer -> the layers it builds on directly, from the drawing of docs/architecture.md."""
+    block = DOC.split("## The order", 1)[1].split("```", 2)[1]
+    order = {}
+    for line in block.strip().splitlines():
+        layer, _, deps = line.partition("->")
+        order[layer.strip()] = {d.strip() for d in deps.split(",") if d.strip()}
+    return order
+
+
+DECLARED = _declared_order()
+
+
+def _below(layer: str) -> set[str]:
+    """Every layer ``layer`` builds on, directly or not."""
+    seen, todo = set(), list(DECLARED[layer])
+    while todo:
+        nxt = todo.pop()
+        if nxt not in seen:
+            seen.add(nxt)
+            todo += DECLARED[nxt]
+    return seen
 
 
 def _modules() -> dict[str, Path]:
@@ -80,8 +103,8 @@ def _layer(module: str) -> str | None:
 
 
 def test_every_module_belongs_to_a_declared_layer():
-    unknown = sorted(m for m in MODULES if m not in ROOT_MODULES and _layer(m) not in RANK)
-    assert not unknown, f"modules outside the declared layers {LAYERS}: {unknown}"
+    unknown = sorted(m for m in MODULES if m not in ROOT_MODULES and _layer(m) not in DECLARED)
+    assert not unknown, f"modules outside the declared layers {sorted(DECLARED)}: {unknown}"
 
 
 @pytest.mark.parametrize("module", sorted(GRAPH))
@@ -94,10 +117,10 @@ def test_imports_follow_the_declared_order(module):
         there = _layer(target)
         if target in ROOT_MODULES:
             wrong.append(f"{target} (the public API; import the layer module instead)")
-        elif there not in RANK:
+        elif there not in DECLARED:
             wrong.append(f"{target} (no such layer)")
-        elif RANK[there] > RANK[here] or (RANK[there] == RANK[here] and there != here):
-            wrong.append(f"{target} ({there} is not below {here})")
+        elif there != here and there not in _below(here):
+            wrong.append(f"{target} ({there} is not below {here} in docs/architecture.md)")
     assert not wrong, f"{module} imports against the layer order: {wrong}"
 
 
@@ -146,9 +169,8 @@ def test_the_checker_sees_imports_inside_functions(tmp_path):
 
 
 def test_the_pure_core_imports_no_ros():
-    """Nothing below the node modules imports rclpy or a ROS message package."""
-    ros_roots = {"rclpy", "std_msgs", "sensor_msgs", "rosgraph_msgs", "builtin_interfaces",
-                 "rcl_interfaces", "rosidl_runtime_py"}
+    """The pure core (base, graph, model, sim) never imports rclpy or a ROS message package."""
+    ros_roots = ROS_ROOTS
     core = ("base", "graph", "model", "sim")
     offenders = []
     for module, path in MODULES.items():
@@ -173,3 +195,89 @@ def test_the_agents_core_and_the_params_files_load_no_ros():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout
     assert out.strip() == "[]", out
+
+
+def _layer_edges() -> set[tuple[str, str]]:
+    return {(_layer(m), _layer(t)) for m, targets in GRAPH.items() for t in targets
+            if m not in ROOT_MODULES and t not in ROOT_MODULES and _layer(m) != _layer(t)}
+
+
+def test_the_drawn_order_is_the_transitive_reduction_of_the_imports():
+    """Every arrow drawn in docs/architecture.md is an import, and no arrow is missing or
+    implied by two others (the drawing is the real partial order, not a wish)."""
+    edges = _layer_edges()
+    layers = {layer for edge in edges for layer in edge} | set(DECLARED)
+
+    def reach(start, skip):
+        seen, todo = set(), [b for a, b in edges if a == start and (a, b) != skip]
+        while todo:
+            nxt = todo.pop()
+            if nxt not in seen:
+                seen.add(nxt)
+                todo += [b for a, b in edges if a == nxt]
+        return seen
+
+    reduction = {layer: {b for a, b in edges if a == layer and b not in reach(layer, (a, b))}
+                 for layer in layers}
+    assert reduction == DECLARED, {layer: (sorted(reduction.get(layer, ())),
+                                           sorted(DECLARED.get(layer, ())))
+                                   for layer in layers
+                                   if reduction.get(layer) != DECLARED.get(layer)}
+
+
+def _ros_import(path: Path) -> str:
+    """"import" (a module-level import of ROS), "functions" (only inside functions), or ""."""
+    tree = ast.parse(path.read_text())
+    module_level: set[int] = set()
+
+    def collect(body):
+        for node in body:
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                continue
+            module_level.add(id(node))
+            for field in ("body", "orelse", "finalbody"):
+                collect(getattr(node, field, []) or [])
+            for handler in getattr(node, "handlers", []) or []:
+                collect(handler.body)
+
+    collect(tree.body)
+    found = set()
+    for node in ast.walk(tree):
+        names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                 else [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level
+                 else [])
+        if any(n.split(".")[0] in ROS_ROOTS for n in names):
+            found.add("import" if id(node) in module_level else "functions")
+    return "import" if "import" in found else "functions" if found else ""
+
+
+def _module_table() -> dict[str, tuple[set, set, set]]:
+    """layer -> (modules, ROS at import, ROS in functions) from docs/architecture.md."""
+    section = DOC.split("## Modules, and where ROS is imported", 1)[1].split("\n## ", 1)[0]
+    table = {}
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 4 and cells[0].startswith("`"):
+            names = [{n.strip() for n in c.split(",") if n.strip()} for c in cells[1:]]
+            table[cells[0].strip("`")] = tuple(names)
+    return table
+
+
+def test_the_module_table_names_every_module_and_where_it_imports_ros():
+    """docs/architecture.md's module table is the package as it is, per module."""
+    table = _module_table()
+    actual: dict[str, tuple[set, set, set]] = {}
+    for module, path in MODULES.items():
+        if module in ROOT_MODULES or path.name == "__init__.py":
+            continue
+        name = module.split(".")[-1]
+        modules, at_import, in_functions = actual.setdefault(_layer(module), (set(), set(), set()))
+        modules.add(name)
+        kind = _ros_import(path)
+        if kind == "import":
+            at_import.add(name)
+        elif kind == "functions":
+            in_functions.add(name)
+    assert table == actual, {layer: (table.get(layer), actual.get(layer))
+                             for layer in set(table) | set(actual)
+                             if table.get(layer) != actual.get(layer)}
