@@ -158,7 +158,7 @@ def test_recorder_restarted_by_hand_keeps_every_byte_of_the_killed_one(tmp_path)
         os.kill(node_pid(run.proc.pid, "netmrac.bag.recorder"), signal.SIGKILL)
         run.wait_for(r"error: recorder failed \(exit code -9\)", timeout=60)
         assert run.wait(timeout=90) == 1, run.text
-    (run_dir,) = (tmp_path / "runs").iterdir()
+    (run_dir,) = [d for d in (tmp_path / "runs").iterdir() if d.name != "latest"]
     bag = run_dir / "bag"
     killed = _files_bytes(bag)
     assert killed and sum(map(len, killed.values())) > 0 and "metadata.yaml" not in killed
@@ -254,7 +254,7 @@ def test_agent_killed_right_after_creation_is_restarted_not_taken_for_a_forger(t
     assert re.search(r"agent_2.*exited with code -9 before printing 'READY agent_2'; "
                      r"starting it again \(attempt 2\)", run.text), run.text
     assert "forge" not in run.text and "cannot trust" not in run.text, run.text
-    (bag,) = (tmp_path / "runs").glob("*/bag")
+    (bag,) = [b for b in (tmp_path / "runs").glob("*/bag") if b.parent.name != "latest"]
     traj = _load(bag).trajectory
     np.testing.assert_allclose(traj.y, simulate(scenario).y, rtol=1e-9, atol=1e-12)
 
