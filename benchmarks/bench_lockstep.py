@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Lockstep ("sync" mode) throughput benchmark for rclpy / Fast DDS (docs/lockstep-study.md).
+"""Lockstep ("sync" mode) throughput benchmark for rclpy / Fast DDS (benchmarks/results/2026-12-14-lockstep-study.md).
 
 Starts a leader, m follower agents (one process each, or --group agents per
 process) and a recorder (optionally sharded) as subprocesses, waits until every
