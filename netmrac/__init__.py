@@ -14,6 +14,10 @@ first call that needs them. See ``docs/python-api.md``.
 """
 __version__ = "0.2.0"
 
+from netmrac.base.extras import install_excepthook as _install_excepthook
+
+_install_excepthook()     # a missing optional module: one line naming the extra, no traceback
+
 from pathlib import Path as _Path
 from typing import Any as _Any, Callable as _Callable, Sequence as _Sequence
 

@@ -128,12 +128,22 @@ class RunError(NetmracError):
 
 
 def run_cli(main: Callable[[], int | None]) -> None:
-    """Run a command-line ``main`` and turn a :class:`NetmracError` into one line + exit code."""
+    """Run a command-line ``main`` and turn a :class:`NetmracError` into one line + exit code;
+    a missing module of :data:`netmrac.base.extras.PROVIDERS` is one line naming its extra
+    (exit code 1)."""
     try:
         code = main()
     except NetmracError as exc:
         print(f"error: {exc}", file=sys.stderr)
         sys.exit(exc.exit_code)
+    except ModuleNotFoundError as exc:   # an optional module: one line naming the extra
+        from netmrac.base.extras import missing_module_message, program
+
+        message = missing_module_message(exc, program())
+        if message is None:
+            raise
+        print(f"error: {message}", file=sys.stderr)
+        sys.exit(1)
     except BrokenPipeError:          # e.g. `simulate.py --json | head`
         sys.stderr.close()
         sys.exit(0)

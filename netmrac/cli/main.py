@@ -33,10 +33,6 @@ COMMANDS = {
 DESCRIPTION = ("Distributed model-reference adaptive control of networked systems on ROS 2: "
                "simulate in one process, run as ROS nodes, analyse and replay the bags.")
 
-ROS_PACKAGES = {"rclpy", "rosidl_runtime_py", "sensor_msgs", "std_msgs", "rosgraph_msgs",
-                "builtin_interfaces", "rcl_interfaces"}
-"""Top-level modules of the [ros] extra: a command that misses one says so in one line."""
-
 LOG = logging.getLogger("netmrac.cli")
 """Human messages of the command layer (``wrote <file>``, warnings, ``-v`` details)."""
 
@@ -157,11 +153,13 @@ def _run(argv: list[str], script_name: str | None = None) -> int:
     try:
         return command_module(args.command).run(args)
     except ModuleNotFoundError as exc:
-        if (exc.name or "").split(".")[0] not in ROS_PACKAGES:
+        from netmrac.base.extras import missing_module_message
+
+        message = missing_module_message(exc, COMMANDS[args.command] if script_name
+                                         else f"netmrac {args.command}")
+        if message is None:
             raise
-        raise RunError(f"{COMMANDS[args.command] if script_name else 'netmrac ' + args.command}"
-                       f" needs ROS 2 ({exc.name} is not installed): install the [ros] extra, "
-                       "pip install 'netmrac[ros]'") from None
+        raise RunError(message) from None
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from netmrac.base.errors import ConfigError, RunError
+from netmrac.base.extras import require
 from netmrac.base.files import check_output_dir
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
@@ -135,6 +136,7 @@ def check_options(opts: LaunchOptions, processes: int = 0) -> None:
         raise ConfigError("--mode", "", f"is {opts.mode!r}", "sync | realtime")
     check_rt_priority(opts.rt_priority, opts.mode)
     check_output_dir(opts.out, "--out")     # the CLI's check, for the Python API too
+    require("rclpy", "netmrac launch")     # every node process runs this interpreter
 
 
 def safe_folder_name(name: str, limit: int = 64) -> str:
