@@ -80,21 +80,37 @@ def colcon() -> Path:
     return target
 
 
-def build(colcon: Path, base: Path, *options: str) -> Path:
-    """``colcon build --base-paths ros_ws/src`` into ``base``; returns the install base."""
+def colcon_build(colcon: Path, base: Path, *options: str,
+                 src: Path = ROOT / "ros_ws" / "src") -> subprocess.CompletedProcess[str]:
+    """``colcon build --base-paths SRC`` with build, install and log bases in ``base``."""
     env = {k: v for k, v in os.environ.items() if not k.startswith(("COLCON_", "AMENT_"))}
     env["COLCON_HOME"] = str(base / "colcon-home")     # no user defaults or mixins
     env["PYTHONPATH"] = str(colcon)
     command = [sys.executable, "-c", "import sys; from colcon_core.command import main; "
                "sys.exit(main())"]
-    done = subprocess.run([*command, "--log-base", str(base / "log"), "build", "--base-paths",
-                           str(ROOT / "ros_ws" / "src"), "--build-base", str(base / "build"),
+    return subprocess.run([*command, "--log-base", str(base / "log"), "build", "--base-paths",
+                           str(src), "--build-base", str(base / "build"),
                            "--install-base", str(base / "install"), "--event-handlers",
                            "console_direct-", *options], cwd=base, env=env,
                           capture_output=True, text=True, timeout=300)
+
+
+def build(colcon: Path, base: Path, *options: str,
+          src: Path = ROOT / "ros_ws" / "src") -> Path:
+    """``colcon build --base-paths SRC`` into ``base``; returns the install base."""
+    done = colcon_build(colcon, base, *options, src=src)
     assert done.returncode == 0, done.stdout[-4000:] + done.stderr[-4000:]
     assert "Finished <<< netmrac" in done.stdout
     return base / "install"
+
+
+def assert_full_package(install: Path) -> None:
+    """The install holds every file of the repository's package, unchanged."""
+    site = install / "netmrac" / SITE
+    sources = package_files()
+    _, mismatch, missing = filecmp.cmpfiles(ROOT / "netmrac", site / "netmrac",
+                                            [str(s) for s in sources], shallow=False)
+    assert not mismatch and not missing, (mismatch, missing)
 
 
 def sourced(install: Path, base: dict[str, str] | None = None) -> dict[str, str]:
@@ -162,9 +178,7 @@ def test_build_installs_the_same_code_and_the_executables(install: Path) -> None
     site = prefix / SITE
     sources = package_files()
     assert Path("agent/node.py") in sources and Path("data/scenarios/paper_m1.yaml") in sources
-    _, mismatch, missing = filecmp.cmpfiles(ROOT / "netmrac", site / "netmrac",
-                                            [str(s) for s in sources], shallow=False)
-    assert not mismatch and not missing, (mismatch, missing)
+    assert_full_package(install)
     entry_points = next(site.glob("netmrac-*.egg-info")) / "entry_points.txt"
     cfg = ConfigParser()
     cfg.read(entry_points)
@@ -273,3 +287,44 @@ def test_symlink_install_runs_the_repository_files(colcon, tmp_path: Path) -> No
     done = subprocess.run([ros2_run(env, "netmrac", "agent"), "--help"], env=env,
                           capture_output=True, text=True, timeout=60, cwd="/")
     assert done.returncode == 0 and "--agents" in done.stdout, done.stderr
+
+
+def another_workspace(tmp_path: Path, how: str) -> Path:
+    """``<ws>/src/`` of a new workspace holding ros_ws/src/netmrac as a user puts it there:
+    ``cp -r`` (links kept), ``cp -rL`` (links followed) or ``ln -s``."""
+    src = tmp_path / "ws" / "src"
+    src.mkdir(parents=True)
+    (src / "other_pkg").mkdir()          # the workspace's own content stays untouched
+    if how == "ln -s":
+        (src / "netmrac").symlink_to(PACKAGE_SRC)
+    else:
+        shutil.copytree(PACKAGE_SRC, src / "netmrac", symlinks=how == "cp -r")
+    return src
+
+
+@pytest.mark.parametrize("how", ["cp -rL", "ln -s"])
+def test_the_package_put_into_another_workspace_builds_in_full(colcon, tmp_path: Path,
+                                                               how: str) -> None:
+    src = another_workspace(tmp_path, how)
+    install = build(colcon, tmp_path / "ws", src=src)
+    assert_full_package(install)
+    env = sourced(install)
+    done = subprocess.run([ros2_run(env, "netmrac", "netmrac"), "simulate", "paper_m1",
+                           "--duration", "0.1", "--json"], env=env, capture_output=True,
+                          text=True, timeout=120, cwd="/")
+    assert done.returncode == 0 and json.loads(done.stdout)["network"]["linf"] > 0, done.stderr
+
+
+def test_a_copy_without_the_code_fails_the_build_with_one_message(colcon,
+                                                                 tmp_path: Path) -> None:
+    """``cp -r`` keeps the relative link to the repository's code, which then dangles: colcon
+    must fail naming the link and the two ways that work, not install an empty package."""
+    src = another_workspace(tmp_path, "cp -r")
+    assert (src / "netmrac" / "netmrac").is_symlink() and not (src / "netmrac" / "netmrac").exists()
+    done = colcon_build(colcon, tmp_path / "ws", src=src)
+    output = done.stdout + done.stderr
+    assert done.returncode != 0, output[-3000:]
+    assert "Finished <<< netmrac" not in done.stdout
+    lines = [ln for ln in output.splitlines() if "the netmrac code is not there" in ln]
+    assert lines and "cp -rL" in lines[0] and "ln -s" in lines[0], output[-3000:]
+    assert not list((tmp_path / "ws" / "install").glob("netmrac/lib/python*/site-packages/netmrac"))

@@ -8,6 +8,8 @@ and the shipped scenarios and graphs under ``share/netmrac/{scenarios,graphs}``.
 """
 from __future__ import annotations
 
+import os
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -16,6 +18,28 @@ from setuptools import find_packages, setup
 PACKAGE = "netmrac"
 HERE = Path(__file__).parent
 DATA = HERE / PACKAGE / "data"
+SUBPACKAGES = ("agent", "leader", "graph")   # symlinks of netmrac/ to the design card's folders
+
+
+def _check_the_code() -> None:
+    """Stop with one line when the code the package links to is not there (the folder was
+    copied into another workspace without the repository: a build would install nothing)."""
+    code = (HERE / PACKAGE).absolute()
+    missing = [str(p) for p in (code, *(code / s for s in SUBPACKAGES))
+               if not (p / "__init__.py").is_file()]
+    if missing:
+        link = f" (a symlink to {os.readlink(code)})" if code.is_symlink() else ""
+        # printed, not only the exit's text: colcon runs this file through run_setup(), which
+        # swallows SystemExit
+        print(f"error: {code}{link}: the netmrac code is not there ({missing[0]} has no "
+              "__init__.py): this folder was copied without the repository it links to; link "
+              "it into your workspace instead (ln -s /path/to/netmrac/ros_ws/src/netmrac "
+              "<ws>/src/), or copy it with the code (cp -rL) -- docs/deployment.md",
+              file=sys.stderr, flush=True)
+        sys.exit(1)
+
+
+_check_the_code()
 
 
 def _shared_data() -> list[tuple[str, list[str]]]:
