@@ -4,7 +4,7 @@
 (``/opt/venv``, ``/netmrac``, ...) to host directories standing in for the image's file
 system; :func:`image_environment` evaluates the ``ENV`` lines with it, and
 :func:`replay` executes ``WORKDIR``/``COPY``/``RUN`` for real with every container path in
-them rebased.
+them rebased (except the step that creates the image's user: :func:`image_user`).
 """
 from __future__ import annotations
 
@@ -131,6 +131,28 @@ def _copy(sources: list[Path], target: Path) -> None:
             shutil.copy2(src, target)
 
 
+ACCOUNT_COMMANDS = ("useradd", "groupadd", "adduser", "addgroup")
+"""A ``RUN`` of one of these alone creates the image's user: not replayed (it would change the
+host's accounts); :func:`image_user` reads it instead."""
+
+
+def is_account_step(ins: Instruction) -> bool:
+    words = shlex.split(ins.args)
+    return (ins.keyword == "RUN" and bool(words) and words[0] in ACCOUNT_COMMANDS
+            and not {"&&", "||", ";", "|"} & set(words))
+
+
+def image_user(instructions: list[Instruction]) -> tuple[str, int | None]:
+    """The last ``USER`` (``root`` if none) and the uid its ``useradd --uid`` gives it."""
+    name = next((i.args for i in reversed(instructions) if i.keyword == "USER"), "root")
+    for ins in instructions:
+        words = shlex.split(ins.args)
+        if is_account_step(ins) and words[0] == "useradd" and words[-1] == name \
+                and "--uid" in words:
+            return name, int(words[words.index("--uid") + 1])
+    return name, 0 if name in ("root", "0") else None
+
+
 def replay(instructions: list[Instruction], rebase: Rebase, env: dict[str, str], *,
            context: Path = ROOT, skip_env: tuple[str, ...] = ("PIP_NO_CACHE_DIR",),
            timeout: float = 600.0) -> tuple[dict[str, str], Path | None]:
@@ -141,6 +163,8 @@ def replay(instructions: list[Instruction], rebase: Rebase, env: dict[str, str],
     """
     workdir: Path | None = None
     for ins in instructions:
+        if is_account_step(ins):
+            continue
         if ins.keyword in ("COPY", "RUN"):
             assert workdir is not None, f"Dockerfile line {ins.line}: {ins.keyword} before WORKDIR"
 
