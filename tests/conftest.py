@@ -108,3 +108,32 @@ def no_leftovers(request, tmp_path_factory):
                             f"{sorted(new_logs)[:5]}")
     if problems:
         pytest.fail(f"{request.node.nodeid} left: " + " | ".join(problems), pytrace=False)
+
+
+# ---------------------------------------------------------------------------------------------
+# Tiers (tests/README.md): a family of many similar cases runs as an even sample in `make
+# test`; the rest of it is marked ``exhaustive`` here and runs in `make test-all`.
+# test id (without parameters) -> (the group a case samples within, keep every n-th of a group)
+
+def _bad_input_group(item) -> tuple:
+    entry = item.callspec.params["entry"]
+    return entry["manifest"], entry["cli"]
+
+
+SAMPLED_FAMILIES = {
+    "tests/bad_inputs/test_bad_inputs.py::test_bad_input_is_one_line_and_exit_2":
+        (_bad_input_group, 4),      # every 4th case of each (manifest, command): ~100 of 373
+}
+
+
+def pytest_collection_modifyitems(config, items):
+    seen: dict[tuple, int] = {}
+    for item in items:
+        family = SAMPLED_FAMILIES.get(item.nodeid.split("[", 1)[0])
+        if family is None or not hasattr(item, "callspec"):
+            continue
+        group, every = family
+        key = (item.nodeid.split("[", 1)[0], *group(item))
+        index = seen[key] = seen.get(key, -1) + 1
+        if index % every:
+            item.add_marker(pytest.mark.exhaustive)

@@ -118,7 +118,7 @@ def test_pip_install_uses_the_lock_file_like_the_makefile() -> None:
     make = next(line for line in (ROOT / "Makefile").read_text().splitlines()
                 if "pip install" in line and "requirements.lock" in line)
     assert "-c requirements.lock" in make and "-c requirements.lock" in run
-    assert "ros" in re.search(r"'\.\[([\w,]+)\]'", make).group(1).split(",")
+    assert "ros" in re.search(r"['\"]\.\[([\w,]+)\]['\"]", make).group(1).split(",")
     # the lock holds pins only (pip refuses editable lines as constraints)
     lock = (ROOT / "requirements.lock").read_text().splitlines()
     assert all("==" in ln and not ln.startswith("-e") for ln in lock
