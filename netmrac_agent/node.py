@@ -514,8 +514,11 @@ def main(argv=None) -> None:
     from rclpy.utilities import remove_ros_args
 
     check_ros_args(argv)      # a bad params file: one line naming it, exit 2
-    parser = ArgumentParser(prog="netmrac agent", description=__doc__.splitlines()[0])
-    parser.add_argument("--agents", required=True, help="agent ids hosted by this process")
+    parser = ArgumentParser(prog="netmrac agent", description="agent_<i>: followers as ROS 2 "
+                            "nodes, configured by a params file (--ros-args --params-file FILE)")
+    parser.add_argument("--agents", required=True, metavar="IDS",
+                        help=f"agent ids hosted by this process, each in 1..{MAX_AGENTS}: 3, "
+                        "1-4 or 1,3,5-6")
     args = parser.parse_args(remove_ros_args(argv)[1:])
     ids = parse_ids(args.agents)
     run_nodes(lambda: hosted_nodes(ids), args=argv, names=[agent_node(i) for i in ids])

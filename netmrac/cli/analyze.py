@@ -14,25 +14,32 @@ from __future__ import annotations
 import argparse
 import json
 
+from netmrac.base.cli import number_arg
 from netmrac.base.errors import ConfigError
 from netmrac.cli.main import LOG
 from netmrac.cli.options import output_dir
 
 
+TIME_FROM = number_arg("--from", low=0.0)
+TIME_TO = number_arg("--to", low=0.0)
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``netmrac analyze``."""
     parser.add_argument("bags", nargs="+", metavar="BAG",
-                        help="bag directory or .mcap file (several: a comparison table)")
+                        help="bag directory, .mcap or .db3 file (several: a comparison table)")
     form = parser.add_mutually_exclusive_group()
     form.add_argument("--json", action="store_true", help="print the reports as JSON")
     form.add_argument("--csv", action="store_true", help="print the table as CSV")
     form.add_argument("--md", action="store_true", help="print Markdown tables")
-    parser.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR (several "
-                        "bags: also overlay.png comparing them)")
-    parser.add_argument("--from", dest="t0", type=float, metavar="T0",
-                        help="analyse from simulated time T0 s on")
-    parser.add_argument("--to", dest="t1", type=float, metavar="T1",
-                        help="analyse up to simulated time T1 s")
+    parser.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR (created; "
+                        "several bags: also overlay.png comparing them)")
+    parser.add_argument("--from", dest="t0", type=TIME_FROM, metavar="T0",
+                        help=f"analyse from simulated time T0 s on, {TIME_FROM.range} "
+                        "(default: the start)")
+    parser.add_argument("--to", dest="t1", type=TIME_TO, metavar="T1",
+                        help=f"analyse up to simulated time T1 s, {TIME_TO.range} and >= T0 "
+                        "(default: the end)")
     parser.add_argument("--scenario", metavar="FILE",
                         help="the scenario the run ran (with its graph), for bags without "
                         "run files (ros2 bag record, rosbags-convert); overrides the bag's")

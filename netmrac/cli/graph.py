@@ -16,10 +16,13 @@ from netmrac.graph.generators import TOPOLOGIES
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``netmrac graph``."""
-    parser.add_argument("topology", choices=sorted(TOPOLOGIES), help="network shape (Section 5)")
-    parser.add_argument("m", metavar="M", type=int, help="number of followers, >= 1")
-    parser.add_argument("--seed", type=int, default=0,
-                        help="seed of the random topology (default 0)")
+    from netmrac.graph.graph import MAX_AGENTS
+
+    parser.add_argument("topology", choices=sorted(TOPOLOGIES), help="network shape (Section 5): star, cyclic, path or random")
+    parser.add_argument("m", metavar="M", type=int,
+                        help=f"number of followers, 1..{MAX_AGENTS}")
+    parser.add_argument("--seed", type=int, default=0, metavar="S",
+                        help="seed of the random topology, an integer >= 0 (default 0)")
     parser.add_argument("-o", "--output", metavar="FILE", help="write here instead of stdout")
     parser.set_defaults(graph_prog=parser.prog)
 
@@ -40,6 +43,7 @@ def run(args: argparse.Namespace) -> int:
     if args.output:
         check_output_file(args.output, "-o")
     graph = make_graph(args.topology, args.m, seed=args.seed)
+    LOG.debug(f"{args.topology} graph of {args.m} followers (seed {args.seed})")
     if args.output:
         save_graph(graph, args.output)
         LOG.info(f"wrote {args.output}")

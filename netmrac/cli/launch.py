@@ -3,7 +3,8 @@
     netmrac launch SCENARIO [--graph FILE] [--mode sync|realtime] [--duration S]
                    [--out DIR] [--group K] [--domain-id N]
 
-Prints every node's output prefixed with its name, then the norms table of the recorded bag.
+Prints every node's output prefixed with its name (with ``-q`` only their warnings and errors),
+then the norms table of the recorded bag.
 Exit code 0 on success, 1 when a node failed, 2 for bad input, 130 when interrupted.
 """
 from __future__ import annotations
@@ -22,18 +23,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``netmrac launch``."""
     add_scenario_arguments(parser)
     add_mode_argument(parser)
-    parser.add_argument("--out", default="runs", help="directory for run folders (default runs)")
+    from netmrac.launch.domains import max_domain_id
+    from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
+    from netmrac.wire.node_tools import MAX_RT_PRIORITY
+
+    parser.add_argument("--out", default="runs", metavar="DIR",
+                        help="directory for run folders (created; default runs)")
     parser.add_argument("--group", type=int, default=0, metavar="K",
-                        help="K agent nodes per process (default: one process per agent)")
-    parser.add_argument("--domain-id", type=int, help="ROS_DOMAIN_ID (default: a free one)")
+                        help="K >= 1 agent nodes per process (default 0: one process per agent)")
+    parser.add_argument("--domain-id", type=int, metavar="N",
+                        help=f"ROS_DOMAIN_ID, 0..{max_domain_id(DEFAULT_MAX_PARTICIPANTS)} "
+                        "(default: a free one, reserved for the run)")
     add_sync_arguments(parser)
-    parser.add_argument("--only", help="start only these nodes (multi-host): e.g. "
-                        "leader,recorder or agents:1-4; use the same --domain-id everywhere")
+    parser.add_argument("--only", metavar="NODES",
+                        help="start only these nodes (multi-host): a comma list of leader, "
+                        "recorder, agent_<i>, agents:<i>-<j> with ids in 1..m, e.g. "
+                        "leader,recorder or agents:1-4; needs the same --domain-id everywhere")
     parser.add_argument("--discovery", choices=("localhost", "subnet"), default="localhost",
-                        help="DDS discovery range (subnet: multicast on the network)")
+                        help="DDS discovery range: localhost (default) or subnet (multicast "
+                        "on the network)")
     parser.add_argument("--rt-priority", type=int, default=0, metavar="N",
-                        help="realtime: run the agents' ticks at SCHED_FIFO priority N (1..99; "
-                        "needs root or CAP_SYS_NICE)")
+                        help=f"realtime: run the agents' ticks at SCHED_FIFO priority N, "
+                        f"1..{MAX_RT_PRIORITY} (needs root or CAP_SYS_NICE; default 0: normal "
+                        "scheduling)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -53,13 +65,18 @@ def run(args: argparse.Namespace) -> int:
                                             domain_id=args.domain_id, window=args.window,
                                             timeout=args.timeout, only=only,
                                             discovery=args.discovery,
-                                            rt_priority=args.rt_priority))
-    LOG.debug(f"run folder {result.run_dir}, ROS_DOMAIN_ID {result.domain_id}")
+                                            rt_priority=args.rt_priority,
+                                            verbosity=args.verbosity))
+    LOG.debug(f"run folder {result.run_dir}, ROS_DOMAIN_ID {result.domain_id}, node logs "
+              f"in {result.run_dir / 'logs'}, params files in {result.run_dir / 'params'}")
     summary = run_summary(result.bag, result.wall_s)
     if summary.problem:
         print(summary.problem, file=sys.stderr)
     for note in summary.warnings:
         LOG.warning(note)
-    for line in summary.lines:
+    lines = list(summary.lines)
+    while args.verbosity < 0 and lines and not lines[0].strip():
+        lines.pop(0)        # the blank line that separates the nodes' output
+    for line in lines:
         print(line)
     return result.code

@@ -16,7 +16,7 @@ import warnings
 import sys
 from types import ModuleType
 
-from netmrac.base.cli import ArgumentParser
+from netmrac.base.cli import ArgumentParser, add_verbosity_arguments
 from netmrac.base.errors import RunError, run_cli
 
 COMMANDS = {
@@ -82,19 +82,11 @@ def _summary(module: ModuleType) -> str:
     return (module.__doc__ or "").strip().splitlines()[0] if module.__doc__ else ""
 
 
-def _add_verbosity(parser: argparse.ArgumentParser, default) -> None:
-    group = parser.add_mutually_exclusive_group()
-    group.add_argument("-q", "--quiet", dest="verbosity", action="store_const", const=-1,
-                       default=default, help="print only results, warnings and errors")
-    group.add_argument("-v", "--verbose", dest="verbosity", action="store_const", const=1,
-                       default=default, help="also print details of what is done")
-
-
 def _add_command_arguments(parser: argparse.ArgumentParser, module: ModuleType) -> None:
     module.add_arguments(parser)
     try:
         # also after the subcommand (`netmrac simulate X -q`); never over a command's own -q/-v
-        _add_verbosity(parser, argparse.SUPPRESS)
+        add_verbosity_arguments(parser, argparse.SUPPRESS)
     except argparse.ArgumentError:
         pass
 
@@ -120,7 +112,7 @@ def build_parser(script_name: str | None = None, selected: str | None = None) ->
     parser = ArgumentParser(prog="netmrac", description=DESCRIPTION,
                             epilog="`netmrac COMMAND --help` shows a command's options.")
     parser.add_argument("--version", action="version", version=f"netmrac {version()}")
-    _add_verbosity(parser, 0)
+    add_verbosity_arguments(parser, 0)
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", title="commands",
                                      parser_class=ArgumentParser)
     commands.required = True

@@ -3,6 +3,9 @@ from __future__ import annotations
 
 import argparse
 
+from netmrac.base.cli import with_range
+from netmrac.model.defaults import MAX_TIMEOUT, MAX_WINDOW
+
 SCENARIO_HELP = "scenario YAML file, or the name of a shipped scenario (e.g. paper_m1, default)"
 GRAPH_HELP = ("graph YAML file, or the name of a shipped graph (e.g. star_5), replacing the "
               "scenario's graph")
@@ -40,6 +43,11 @@ def timeout_arg(text: str) -> float:
     return check_timeout(_number("--timeout", text), "--timeout", "")
 
 
+with_range(duration_arg, "> 0")
+with_range(window_arg, f"1..{MAX_WINDOW}")
+with_range(timeout_arg, f"> 0, at most {MAX_TIMEOUT:g}")
+
+
 def output_dir(path: str | None, option: str) -> None:
     """Refuse, before anything runs, an output directory that is a file, a device or lies
     below one (:func:`netmrac.base.files.check_output_dir`)."""
@@ -52,25 +60,30 @@ def output_dir(path: str | None, option: str) -> None:
 def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
     """``SCENARIO [--graph FILE] [--duration S]`` (resolved by ``load_scenario``)."""
     parser.add_argument("scenario", help=SCENARIO_HELP)
-    parser.add_argument("--graph", help=GRAPH_HELP)
-    parser.add_argument("--duration", type=duration_arg, help="simulated time T in s")
+    parser.add_argument("--graph", metavar="FILE|NAME", help=GRAPH_HELP)
+    parser.add_argument("--duration", type=duration_arg, metavar="S",
+                        help=f"simulated time T in s, {duration_arg.range}, whole rounds of "
+                        "the scenario's delta (default: its timing.duration)")
 
 
 def add_mode_argument(parser: argparse.ArgumentParser) -> None:
     """``--mode sync|realtime``."""
-    parser.add_argument("--mode", choices=("sync", "realtime"), default="sync")
+    parser.add_argument("--mode", choices=("sync", "realtime"), default="sync",
+                        help="sync (default): lockstep rounds, nothing skipped, equal to the "
+                        "in-process simulation; realtime: wall-clock rounds every delta, "
+                        "latest value held, misses and data ages reported")
 
 
 def add_sync_arguments(parser: argparse.ArgumentParser) -> None:
     """``--window W --timeout S`` of sync mode."""
-    from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW, MAX_TIMEOUT, MAX_WINDOW
+    from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
 
     parser.add_argument("--window", type=window_arg, default=DEFAULT_WINDOW,
-                        help="rounds the leader may run ahead of the recorder (sync; "
-                             f"1..{MAX_WINDOW}, default {DEFAULT_WINDOW})")
+                        metavar="W", help="rounds the leader may run ahead of the recorder "
+                        f"(sync; {window_arg.range}, default {DEFAULT_WINDOW})")
     parser.add_argument("--timeout", type=timeout_arg, default=DEFAULT_TIMEOUT,
-                        help="s a sync node waits for a neighbour before failing the run "
-                             f"(at most {MAX_TIMEOUT:g}, default {DEFAULT_TIMEOUT:g})")
+                        metavar="S", help="s a sync node waits for a neighbour before "
+                        f"failing the run ({timeout_arg.range}, default {DEFAULT_TIMEOUT:g})")
 
 
 def load(args: argparse.Namespace):

@@ -21,7 +21,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "each round, what the distributed system computes) or continuous "
                              "(the network as one ODE, every RK4 stage at its own time)")
     parser.add_argument("--json", action="store_true", help="print the norms as JSON")
-    parser.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR")
+    parser.add_argument("--plot", metavar="DIR", help="write PNG figures into DIR (created)")
 
 
 def run(args: argparse.Namespace) -> int:

@@ -52,7 +52,7 @@ from typing import Any
 
 from netmrac.bag import Bag, RawMessage, open_bag
 from netmrac.bag.run_files import RUN_INFO_METADATA
-from netmrac.base.cli import ArgumentParser
+from netmrac.base.cli import ArgumentParser, add_verbosity_arguments, with_range
 from netmrac.base.errors import ConfigError, RunError, quote, run_cli
 from netmrac.base.yamlfile import check_number, parse_yaml
 from netmrac.model.defaults import MAX_TIMEOUT
@@ -418,8 +418,12 @@ class Player:
         wait_acked(self.all_publishers(), timeout_s)
 
 
-def replay(plan: ReplayPlan, ros_args: list[str] | None = None, out=sys.stdout) -> int:
+def replay(plan: ReplayPlan, ros_args: list[str] | None = None, out=sys.stdout,
+           verbosity: int = 0) -> int:
     """Start rclpy, replay ``plan``, shut down; return the number of messages published.
+
+    ``verbosity`` as ``-q``/``-v``: -1 prints only ``READY replay`` and the result line, 1
+    also each topic (type, messages, QoS) on stderr.
 
     rclpy's own signal handlers are not installed (they would invalidate the context under a
     running publish); SIGINT raises ``KeyboardInterrupt`` and SIGTERM :class:`Terminated`
@@ -437,13 +441,25 @@ def replay(plan: ReplayPlan, ros_args: list[str] | None = None, out=sys.stdout) 
         player.prepare()
         timeline = ("simulated time (header stamps)" if plan.timeline == "sim"
                     else "recorded wall-clock times")
-        print(f"replay: {plan.bag.source}: {plan.message_count} messages on "
-              f"{len(plan.topics)} topics, rate {opts.rate:g} on {timeline}"
-              f"{', loop' if opts.loop else ''}{', serving /clock' if opts.clock else ''}",
-              file=out, flush=True)
+        if verbosity >= 0:
+            print(f"replay: {plan.bag.source}: {plan.message_count} messages on "
+                  f"{len(plan.topics)} topics, rate {opts.rate:g} on {timeline}"
+                  f"{', loop' if opts.loop else ''}{', serving /clock' if opts.clock else ''}",
+                  file=out, flush=True)
+        if verbosity > 0:
+            for topic in plan.topics:
+                info = plan.bag.topics[topic]
+                qos = plan.qos.get(topic)
+                policies = ", ".join(
+                    str(getattr(getattr(qos, name, None), "name", "?")).lower()
+                    for name in ("reliability", "durability"))
+                print(f"replay: {topic}: {info.msg_type}, {info.message_count} messages, "
+                      f"{policies}, depth {getattr(qos, 'depth', '?')}", file=sys.stderr,
+                      flush=True)
         if plan.wait_topics:
-            print(f"replay: waiting for {opts.wait_count} subscriber(s) on "
-                  f"{', '.join(plan.wait_topics)}", file=out, flush=True)
+            if verbosity >= 0:
+                print(f"replay: waiting for {opts.wait_count} subscriber(s) on "
+                      f"{', '.join(plan.wait_topics)}", file=out, flush=True)
             player.wait_for_subscribers()
         player.wait_for_discovery()
         t0 = time.monotonic()
@@ -483,6 +499,9 @@ def _positive_rate(text: str) -> float:
     return value
 
 
+with_range(_positive_rate, f"{MIN_RATE:g}..{MAX_RATE:g}")
+
+
 def _seconds(option: str, *, low_open: bool) -> Callable[[str], float]:
     """An argparse type: a time in s, > 0 (or >= 0), at most MAX_TIMEOUT (a day)."""
     def parse(text: str) -> float:
@@ -491,7 +510,7 @@ def _seconds(option: str, *, low_open: bool) -> Callable[[str], float]:
         except ValueError:
             raise ConfigError(option, "", f"is {quote(text)}", "a number of seconds") from None
         return check_number(value, option, "", low=0.0, low_open=low_open, high=MAX_TIMEOUT)
-    return parse
+    return with_range(parse, f"{'>' if low_open else '>='} 0, at most {MAX_TIMEOUT:g}")
 
 
 def check_replay_options(args) -> None:
@@ -516,6 +535,7 @@ def _main(argv: list[str] | None) -> int:
     parser = ArgumentParser(prog="replay.py", description=__doc__.splitlines()[0],
                             epilog=_EPILOG)
     add_arguments(parser)
+    add_verbosity_arguments(parser)
     return run(parser.parse_args(remove_ros_args(argv)[1:]), ros_args=argv)
 
 
@@ -526,27 +546,35 @@ _EPILOG = ("Exit codes: 0 done or stopped by SIGTERM, 1 no subscribers in time, 
 def add_arguments(parser) -> None:
     """The replay options (``scripts/replay.py``, ``netmrac replay``)."""
     parser.add_argument("bag", help="rosbag2 bag: directory, .mcap or .db3 file")
-    parser.add_argument("--rate", type=_positive_rate, default=1.0,
-                        help="speed factor of the timeline (default 1)")
+    from netmrac.launch.domains import max_domain_id
+    from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
+
+    parser.add_argument("--rate", type=_positive_rate, default=1.0, metavar="X",
+                        help=f"speed factor of the timeline, {_positive_rate.range} (2 = twice "
+                        "as fast; default 1)")
     parser.add_argument("--loop", action="store_true", help="start again at the end, until ^C")
-    parser.add_argument("--topics", nargs="+", metavar="T", help="replay only these topics")
+    parser.add_argument("--topics", nargs="+", metavar="T",
+                        help="replay only these topics of the bag (default: every topic)")
     parser.add_argument("--clock", action="store_true",
                         help="serve /clock from the messages' simulation time (use_sim_time)")
     parser.add_argument("--timeline", choices=TIMELINES, default="auto",
                         help="sim: at the messages' header stamps; wall: at the recorded log "
                         "times; auto (default): sim for a sync run, wall for a realtime run")
     parser.add_argument("--domain-id", type=int, metavar="N",
-                        help="replay into ROS domain N (reserved, localhost discovery)")
+                        help=f"replay into ROS domain N, 0..{max_domain_id(DEFAULT_MAX_PARTICIPANTS)}"
+                        " (reserved, localhost discovery; default: this environment's "
+                        "ROS_DOMAIN_ID and discovery)")
     parser.add_argument("--wait-subscribers", nargs="*", metavar="N|TOPIC",
                         help="start once these topics (default: every replayed topic) have N "
-                        "subscribers each (default 1)")
+                        f"subscribers each, N in 0..{MAX_WAIT_COUNT} (default 1; 0: do not wait)")
     parser.add_argument("--wait-timeout", type=_seconds("--wait-timeout", low_open=True),
                         default=30.0, metavar="S",
-                        help="s to wait for them before failing (default 30)")
+                        help="s to wait for them before failing, > 0, at most "
+                        f"{MAX_TIMEOUT:g} (default 30)")
     parser.add_argument("--discovery-time", type=_seconds("--discovery-time", low_open=False),
                         default=DISCOVERY_S, metavar="S",
                         help=f"s at least to let discovery find the subscribers already "
-                        f"running (default {DISCOVERY_S:g})")
+                        f"running, >= 0, at most {MAX_TIMEOUT:g} (default {DISCOVERY_S:g})")
     if parser.epilog is None:
         parser.epilog = _EPILOG
 
@@ -591,7 +619,7 @@ def run(args, ros_args: list[str] | None = None) -> int:
         with ExitStack() as stack:
             if args.domain_id is not None:
                 _enter_domain(stack, args.domain_id)
-            replay(plan, ros_args=ros_args)
+            replay(plan, ros_args=ros_args, verbosity=getattr(args, "verbosity", 0))
     except Terminated:
         return EXIT_TERMINATED
     finally:

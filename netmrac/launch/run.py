@@ -27,7 +27,8 @@ from netmrac.launch.domains import max_domain_id, reserve_domain
 from netmrac.launch.environment import MAX_DOMAIN_ID, child_environment
 from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
 from netmrac.launch.params_files import write_params_files
-from netmrac.launch.supervisor import ChildSpec, Supervisor, cleanup_shm, install_signal_handlers, snapshot_shm
+from netmrac.launch.supervisor import (ChildSpec, Supervisor, cleanup_shm, install_signal_handlers,
+                                      problem_line, snapshot_shm)
 
 READY_TIMEOUT = 60.0     # s for a node process to be matched (then one retry)
 MAX_PROCESSES = 30       # Fast DDS localhost discovery reaches ~32 participants per domain
@@ -46,6 +47,7 @@ class LaunchOptions:
     extra_env: dict = field(default_factory=dict)
     ready_timeout: float = READY_TIMEOUT   # s per start attempt of a node (then one retry)
     rt_priority: int = 0    # realtime: SCHED_FIFO priority of the agents' ticks; 0 = normal
+    verbosity: int = 0      # -1 (launch -q): of the nodes' output only warnings and errors
 
 
 @dataclass
@@ -242,8 +244,9 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                             discovery=opts.discovery)
     env.update(opts.extra_env)
     _write_environment(run_dir / "logs" / "environment.json", env)
-    print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
-          f"{scenario.m} agents in {len(groups)} processes)", flush=True)
+    if opts.verbosity >= 0:
+        print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
+              f"{scenario.m} agents in {len(groups)} processes)", flush=True)
     shm_before = snapshot_shm()
     # ready_line: the node is matched and waits for time; alive_line: Node() was created (a
     # Fast DDS start-up deadlock happens before it; a node past it is only waiting for others)
@@ -273,7 +276,8 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
     def note_signal(signum: int, count: int) -> None:
         _write_stop_note(stop_note, f"the launcher got {signal.Signals(signum).name}")
 
-    with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()], spared={"recorder"}) as sup:
+    with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()], spared={"recorder"},
+                    echo=True if opts.verbosity >= 0 else problem_line) as sup:
         restore = install_signal_handlers(sup.request_stop, on_signal=note_signal)
         try:
             result.code, result.failures = _supervise(sup, specs)
@@ -295,7 +299,7 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
         _report_failure_round(result, scenario, last)
         _report_first_stopped(result, scenario, last)
     removed = cleanup_shm(shm_before)
-    if removed:
+    if removed and opts.verbosity >= 0:
         print(f"removed {len(removed)} shared-memory leftovers", flush=True)
     return result
 

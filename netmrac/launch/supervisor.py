@@ -30,6 +30,7 @@ import atexit
 import collections
 import fnmatch
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -146,6 +147,17 @@ def _kill_leftovers() -> None:
         sup.kill_all()
 
 
+PROBLEM_LINE = re.compile(r"^(error|warning|fatal)\b|\[(WARN|WARNING|ERROR|FATAL)\]|Traceback",
+                          re.IGNORECASE)
+"""A child line that reports a problem: ``error: ...``/``warning: ...`` (netmrac's own), a ROS
+log line of level WARN or above, a traceback."""
+
+
+def problem_line(line: str) -> bool:
+    """Whether a child's ``line`` reports a problem (:data:`PROBLEM_LINE`)."""
+    return PROBLEM_LINE.search(line) is not None
+
+
 class Supervisor:
     """The child processes of one run.
 
@@ -154,8 +166,10 @@ class Supervisor:
     log_dir : path, optional
         Directory for one ``<name>.log`` per child (created if missing); no log files if
         omitted.
-    echo : bool
-        Copy every child line, prefixed ``[name] ``, to ``out``.
+    echo : bool or callable
+        Copy every child line, prefixed ``[name] ``, to ``out``; a callable ``echo(line)``
+        picks the lines to copy (:func:`problem_line`: only warnings and errors, ``launch
+        -q``). The log files and :meth:`output` keep every line either way.
     out : text stream, optional
         Where to echo; the current ``sys.stdout`` (looked up at each line) if omitted.
     pass_fds : sequence of int
@@ -172,7 +186,8 @@ class Supervisor:
     ``finally``. Not meant to be shared between threads, except :meth:`request_stop`.
     """
 
-    def __init__(self, log_dir: str | os.PathLike[str] | None = None, *, echo: bool = True,
+    def __init__(self, log_dir: str | os.PathLike[str] | None = None, *,
+                 echo: bool | Callable[[str], bool] = True,
                  out: TextIO | None = None, pass_fds: Sequence[int] = (),
                  spared: Collection[str] = ()):
         self.log_dir = Path(log_dir) if log_dir is not None else None
@@ -376,7 +391,7 @@ class Supervisor:
                 child.log.write(line + "\n")
             except (OSError, ValueError):
                 child.log = None
-        if self.echo:
+        if self.echo is True or (callable(self.echo) and self.echo(line)):
             with self._out_lock:
                 out = self._out if self._out is not None else sys.stdout
                 try:

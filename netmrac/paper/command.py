@@ -33,7 +33,7 @@ from matplotlib.figure import Figure
 
 import numpy as np
 
-from netmrac.base.cli import ArgumentParser
+from netmrac.base.cli import ArgumentParser, number_arg
 from netmrac.base.errors import ConfigError, run_cli
 from netmrac.base.files import path_exists
 from netmrac.paper import cells as C
@@ -49,6 +49,10 @@ COUPLING_NOTES = {
                "digital network a ROS run computes)"}
 
 
+DURATION = number_arg("--duration", low=0.0, low_open=True)
+"""``--duration``: s > 0 (the scenarios check whole rounds and their step cap)."""
+
+
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``netmrac paper`` to ``parser``."""
     parser.add_argument("--table", choices=TABLES, default="all",
@@ -62,13 +66,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         "--ros). The impairment sweep is always sampled")
     parser.add_argument("--ros", action="store_true",
                         help="also run every T3/T2 cell as a distributed ROS 2 run and compare")
-    parser.add_argument("--out", default="out/paper", help="output directory (default out/paper)")
+    parser.add_argument("--out", default="out/paper", metavar="DIR",
+                        help="output directory (created; default out/paper)")
     parser.add_argument("--impairments", action="store_true",
                         help="run the packet-loss x delay sweep instead of the tables")
     parser.add_argument("--defects", action="store_true",
                         help="print the numbers behind the paper's defects instead")
-    parser.add_argument("--duration", type=float, metavar="S",
-                        help="simulated time T in s instead of the paper's 20 (quick looks)")
+    parser.add_argument("--duration", type=DURATION, metavar="S",
+                        help=f"simulated time T in s instead of the paper's 20, "
+                        f"{DURATION.range} (quick looks)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -103,12 +109,13 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError("--out", "", f"cannot create {out} ({exc.strerror})",
                           "a directory (created)") from None
     _select_file_backend()
-    output = Output(out, quiet=getattr(args, "verbosity", 0) < 0)
+    output = Output(out, quiet=getattr(args, "verbosity", 0) < 0,
+                    verbose=getattr(args, "verbosity", 0) > 0)
     if args.defects:
         return run_defects(output)
     if args.impairments:
         return run_impairments(output, forms, timing)
-    print(COUPLING_NOTES[coupling])
+    output.note(COUPLING_NOTES[coupling])
     if args.table == "tuners":
         return run_tuners(output, forms, timing)
     return run_tables(output, args.table, forms, timing, ros=args.ros)
@@ -146,10 +153,11 @@ class Progress:
 @dataclass
 class Output:
     """Where the results go, and whether progress and ``wrote <file>`` lines are printed
-    (not with ``-q``; tables and verdicts always are)."""
+    (not with ``-q``; tables and verdicts always are; ``-v`` adds each step's times)."""
 
     directory: Path
     quiet: bool = False
+    verbose: bool = False
 
     def note(self, text: str) -> None:
         """Print a human message (not with ``-q``)."""
@@ -160,7 +168,10 @@ class Output:
         """Run ``work(progress)``; return its result and the wall and CPU seconds."""
         w0, c0 = time.perf_counter(), time.process_time()
         result = work(Progress(label, quiet=self.quiet))
-        return result, time.perf_counter() - w0, time.process_time() - c0
+        wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+        if self.verbose:
+            print(f"{label}: {wall:.2f} s wall, {cpu:.2f} s CPU", file=sys.stderr, flush=True)
+        return result, wall, cpu
 
     def write(self, name: str, data: dict, markdown: list[str]) -> None:
         """Write ``<name>.json`` and ``<name>.md``."""
