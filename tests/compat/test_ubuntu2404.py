@@ -1,8 +1,10 @@
 """Ubuntu 24.04's stack (Jazzy's platform): the core, plots and a ROS sync run on old versions.
 
-``make test312`` runs this module in .venv312 (Python 3.12, numpy 1.26.4, scipy 1.11.4,
-matplotlib 3.6.3, PyYAML 6.0.1: requirements-ubuntu2404.lock) with NETMRAC_UBUNTU2404=1, which
-also checks that those really are the versions imported. In .venv it is one more sync test.
+``make test312`` runs this module in .venv312 with NETMRAC_UBUNTU2404=1: a venv made with
+``--system-site-packages`` over .ubuntu2404, the emulated system Python 3.12 holding Noble's
+numpy 1.26.4, scipy 1.11.4, matplotlib 3.6.3 and PyYAML 6.0.1 (tools/ubuntu2404-env). It checks
+that those are the versions imported and that they come from the system, not from the venv
+(pip installed netmrac[ros,test] beside them). In .venv it is one more sync test.
 """
 from __future__ import annotations
 
@@ -27,9 +29,18 @@ def test_the_stack_is_ubuntu_2404s() -> None:
     assert sys.version_info[:2] == (3, 12)
     got = {name: importlib.metadata.version(name) for name in UBUNTU2404}
     assert got == UBUNTU2404
+    import matplotlib
     import numpy
     import scipy
+    import yaml
     assert (numpy.__version__, scipy.__version__) == ("1.26.4", "1.11.4")
+    assert sys.prefix != sys.base_prefix, "not a venv"
+    cfg = (Path(sys.prefix) / "pyvenv.cfg").read_text()
+    assert "include-system-site-packages = true" in cfg
+    for module in (numpy, scipy, matplotlib, yaml):
+        where = Path(module.__file__)
+        assert where.is_relative_to(sys.base_prefix) and not where.is_relative_to(sys.prefix), \
+            f"{module.__name__} from {where}: not the system's"
 
 
 @pytest.mark.slow
