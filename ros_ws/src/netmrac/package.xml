@@ -21,8 +21,9 @@
   <exec_depend version_gte="1.11.4">python3-scipy</exec_depend>
   <exec_depend version_gte="6.0.1">python3-yaml</exec_depend>
   <exec_depend version_gte="3.6.3">python3-matplotlib</exec_depend>
-  <!-- Bags also need the PyPI package mcap >= 1.5 (with zstandard, lz4), which has no
-       rosdep key: pip install -c requirements.lock mcap (docs/deployment.md). -->
+  <!-- Bags also need the PyPI packages mcap >= 1.5 (with zstandard, lz4) and rosbags >= 0.11
+       (sqlite3 and converted bags), which have no rosdep keys:
+       pip install -c requirements.lock mcap rosbags (docs/deployment.md). -->
 
   <test_depend>python3-pytest</test_depend>
 
