@@ -45,11 +45,11 @@ venv312: $(STAMP312)
 
 # .ubuntu2404: a system Python 3.12 holding Ubuntu 24.04's numpy, scipy, matplotlib, PyYAML;
 # .venv312: `python3 -m venv --system-site-packages` over it, with this checkout editable.
-$(STAMP312): pyproject.toml $(LOCK312) tools/ubuntu2404-env
+$(STAMP312): pyproject.toml $(LOCK312) tools/ubuntu2404_env.py
 	@test -n "$(PYTHON312)" && "$(PYTHON312)" -c 'import sys; assert sys.version_info[:2] == (3, 12)' 2>/dev/null || { \
 	  echo "make: no Python 3.12 found (looked in \$$(pyenv root)/versions/3.12.* and PATH); set PYTHON312=/path/to/python3.12"; exit 2; }
 	@tools/system-packages $(PACKAGES312) || exit 2
-	@tools/timed "set-up .ubuntu2404 + .venv312" "$(PYTHON312)" tools/ubuntu2404-env \
+	@tools/timed "set-up .ubuntu2404 + .venv312" "$(PYTHON312)" tools/ubuntu2404_env.py \
 	  --system $(SYSTEM312) --venv $(VENV312) --lock $(LOCK312) --editable $(CURDIR)
 	touch $(STAMP312)
 

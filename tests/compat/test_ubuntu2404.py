@@ -2,7 +2,7 @@
 
 ``make test312`` runs this module in .venv312 with NETMRAC_UBUNTU2404=1: a venv made with
 ``--system-site-packages`` over .ubuntu2404, the emulated system Python 3.12 holding Noble's
-numpy 1.26.4, scipy 1.11.4, matplotlib 3.6.3 and PyYAML 6.0.1 (tools/ubuntu2404-env). It checks
+numpy 1.26.4, scipy 1.11.4, matplotlib 3.6.3 and PyYAML 6.0.1 (tools/ubuntu2404_env.py). It checks
 that those are the versions imported and that they come from the system, not from the venv
 (pip installed netmrac[ros,test] beside them). In .venv it is one more sync test.
 """
@@ -16,11 +16,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from ubuntu2404 import DISTRO
 
 import netmrac as nm
 
 ROOT = Path(__file__).resolve().parents[2]
-UBUNTU2404 = {"numpy": "1.26.4", "scipy": "1.11.4", "matplotlib": "3.6.3", "PyYAML": "6.0.1"}
+UBUNTU2404 = DISTRO         # Noble's numpy, scipy, matplotlib, PyYAML (tools/ubuntu2404_env.py)
 
 
 @pytest.mark.skipif(os.environ.get("NETMRAC_UBUNTU2404") != "1",

@@ -27,6 +27,7 @@ import venv
 from pathlib import Path
 
 import pytest
+import ubuntu2404
 
 import netmrac
 
@@ -38,8 +39,8 @@ FOLDERS = ("netmrac", "netmrac_agent", "netmrac_leader", "netmrac_graph")  # net
 MISSING = [name for name in ("simulate", "load_scenario") if not hasattr(netmrac, name)]
 UBUNTU2404 = os.environ.get("NETMRAC_UBUNTU2404") == "1"
 LOCK = ROOT / ("requirements-ubuntu2404.lock" if UBUNTU2404 else "requirements.lock")
-DISTRO = {"numpy": "1.26.4", "scipy": "1.11.4", "matplotlib": "3.6.3", "pyyaml": "6.0.1"}
-"""Ubuntu 24.04's python3-numpy, -scipy, -matplotlib, -yaml (tools/ubuntu2404-env)."""
+DISTRO = {name.lower(): version for name, version in ubuntu2404.DISTRO.items()}
+"""Ubuntu 24.04's python3-numpy, -scipy, -matplotlib, -yaml (tools/ubuntu2404_env.py)."""
 
 
 def _run(argv: list[str], cwd: Path, timeout: float = 600) -> subprocess.CompletedProcess:
@@ -165,9 +166,9 @@ def test_the_distros_packages_are_kept_and_ros_works_over_them(installed: Path,
     """pip installed netmrac[ros] beside the system's numpy, scipy, matplotlib and PyYAML:
     the venv imports them, at Noble's versions, from the system's site-packages."""
     code = ("import importlib, importlib.metadata as m, json, sys, rclpy, sensor_msgs.msg; "
-            "mods = {'numpy': 'numpy', 'scipy': 'scipy', 'matplotlib': 'matplotlib', "
-            "'pyyaml': 'yaml'}; print(json.dumps({'base': sys.base_prefix, 'prefix': "
-            "sys.prefix, 'dists': {d: [m.version(d), importlib.import_module(n).__file__] "
+            f"mods = {ubuntu2404.MODULES!r}; "
+            "print(json.dumps({'base': sys.base_prefix, 'prefix': sys.prefix, 'dists': "
+            "{d.lower(): [m.version(d), importlib.import_module(n).__file__] "
             "for d, n in mods.items()}}))")
     done = _run([str(installed / "python"), "-c", code], cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-2000:]

@@ -2,7 +2,7 @@
 """Ubuntu 24.04's Python stack, emulated: a "system" Python 3.12 with the distro's numpy,
 scipy, matplotlib and PyYAML, and a venv over it made as a Noble user makes one.
 
-    tools/ubuntu2404-env --python PYTHON3.12 --system DIR --venv DIR --lock LOCK [--editable SRC]
+    python3.12 tools/ubuntu2404_env.py --system DIR --venv DIR --lock LOCK [--editable SRC]
 
 1. DIR of --system stands in for Ubuntu's /usr: this Python 3.12's interpreter, libpython,
    headers and standard library, hard-linked (copied across file systems), with an empty
@@ -36,7 +36,7 @@ VERSION = "python%d.%d" % sys.version_info[:2]
 
 
 def fail(message: str) -> None:
-    print(f"ubuntu2404-env: {message}", file=sys.stderr, flush=True)
+    print(f"ubuntu2404_env: {message}", file=sys.stderr, flush=True)
     sys.exit(2)
 
 
@@ -85,7 +85,7 @@ def pip_env(mplsetup: Path) -> dict[str, str]:
 
 
 def run(argv: list[str], what: str, env: dict[str, str]) -> None:
-    print(f"ubuntu2404-env: {what}", flush=True)
+    print(f"ubuntu2404_env: {what}", flush=True)
     done = subprocess.run(argv, env=env)
     if done.returncode != 0:
         hint = (" (building matplotlib 3.6.3 needs the freetype and qhull headers: "
