@@ -59,11 +59,11 @@ run: $(STAMP)
 # make test: the main tier, then the Ubuntu 24.04 tier. Without Python 3.12, or without the
 # headers and no way to install them, `make test` skips the Ubuntu tier with a notice;
 # `make test312` and `make test-all` fail instead.
-test: $(STAMP)
+test:
 	@tools/system-packages --optional iptables
 	@MAKE="$(MAKE)" tools/test-tiers default
 
-test-all: $(STAMP)
+test-all:
 	@tools/system-packages --optional iptables
 	@MAKE="$(MAKE)" tools/test-tiers all
 

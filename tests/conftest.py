@@ -111,9 +111,10 @@ def no_leftovers(request, tmp_path_factory):
 
 
 # ---------------------------------------------------------------------------------------------
-# Tiers (tests/README.md): a family of many similar cases runs as an even sample in `make
-# test`; the rest of it is marked ``exhaustive`` here and runs in `make test-all`.
-# test id (without parameters) -> (the group a case samples within, keep every n-th of a group)
+# Tiers (tests/README.md): a family of many similar cases runs as a sample in `make test`; the
+# rest of it is marked ``exhaustive`` here and runs in `make test-all`.
+# test id (without parameters) -> (the group a case is sampled within, rule): ("every", n)
+# keeps a group's first case and every n-th after it; ("first", n) its first n cases.
 
 def _bad_input_group(item) -> tuple:
     entry = item.callspec.params["entry"]
@@ -121,8 +122,12 @@ def _bad_input_group(item) -> tuple:
 
 
 SAMPLED_FAMILIES = {
+    # the corpus: every 5th case of each (manifest, command) group, about 85 of 373
     "tests/bad_inputs/test_bad_inputs.py::test_bad_input_is_one_line_and_exit_2":
-        (_bad_input_group, 4),      # every 4th case of each (manifest, command): ~100 of 373
+        (_bad_input_group, ("every", 5)),
+    # CASES' first three cover every topology, every tuner and both error forms
+    "tests/netmrac_launch/test_sync_runs.py::test_sync_run_equals_in_process":
+        (lambda item: (), ("first", 3)),
 }
 
 
@@ -132,8 +137,8 @@ def pytest_collection_modifyitems(config, items):
         family = SAMPLED_FAMILIES.get(item.nodeid.split("[", 1)[0])
         if family is None or not hasattr(item, "callspec"):
             continue
-        group, every = family
+        group, (rule, n) = family
         key = (item.nodeid.split("[", 1)[0], *group(item))
         index = seen[key] = seen.get(key, -1) + 1
-        if index % every:
+        if (index % n if rule == "every" else index >= n):
             item.add_marker(pytest.mark.exhaustive)

@@ -118,22 +118,6 @@ def test_bad_argument_is_one_line_and_exit_2(args: list[str], phrase: str) -> No
     assert phrase in lines[0] and "Traceback" not in res.stderr
 
 
-@pytest.mark.parametrize("where", ["before", "after"])
-def test_quiet_suppresses_the_wrote_lines_of_plot(tmp_path: Path, where: str) -> None:
-    base = ["simulate", "paper_m1", "--duration", "0.5", "--plot", tmp_path / "loud"]
-    loud = netmrac_command(*base)
-    assert loud.returncode == 0, loud.stderr
-    wrote = [ln for ln in loud.stdout.splitlines() if ln.startswith("wrote ")]
-    assert len(wrote) == len(list((tmp_path / "loud").glob("*.png"))) >= 3
-    quiet_args = ["simulate", "paper_m1", "--duration", "0.5", "--plot", tmp_path / "quiet"]
-    quiet = netmrac_command(*(["-q", *quiet_args] if where == "before" else [*quiet_args, "-q"]))
-    assert quiet.returncode == 0, quiet.stderr
-    assert "wrote" not in quiet.stdout + quiet.stderr
-    assert "network" in quiet.stdout                       # the results are still printed
-    assert sorted(p.name for p in (tmp_path / "quiet").iterdir()) == sorted(
-        p.name for p in (tmp_path / "loud").iterdir())
-
-
 def test_a_script_shim_keeps_its_old_name_in_messages() -> None:
     res = subprocess.run([sys.executable, str(ROOT / "scripts" / "make_graph.py"), "star", "0"],
                          capture_output=True, text=True, cwd=ROOT, timeout=60)

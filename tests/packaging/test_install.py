@@ -82,7 +82,8 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
         argv = ["-c", str(constraints), f"{wheel}[ros]"]
     else:
         argv = ["-c", str(LOCK), str(wheel)]
-    done = _run([str(bin_dir / "python"), "-m", "pip", "install", "-q", *argv], cwd=base)
+    done = _run([str(bin_dir / "python"), "-m", "pip", "install", "-q", "--no-compile", *argv],
+                cwd=base)
     assert done.returncode == 0, done.stdout + done.stderr
     return bin_dir
 

@@ -47,7 +47,7 @@ def tiers(tmp_path: Path, mode: str, ready: int = 0, main: int = 0):
 def test_make_test_runs_the_main_tier_then_the_ubuntu_tier_and_times_them(tmp_path) -> None:
     done, targets = tiers(tmp_path, "default")
     assert done.returncode == 0, done.stderr
-    assert targets == ["ubuntu2404-ready", "venv312", "test-main", "test312"]
+    assert targets == ["venv", "ubuntu2404-ready", "venv312", "test-main", "test312"]
     summary = done.stdout.split("summary of make test:", 1)[1]
     assert "tier main (test-main): passed in 0m" in summary
     assert "tier ubuntu2404 (test312): passed in 0m" in summary
@@ -57,14 +57,14 @@ def test_make_test_runs_the_main_tier_then_the_ubuntu_tier_and_times_them(tmp_pa
 def test_make_test_all_runs_the_whole_matrix(tmp_path) -> None:
     done, targets = tiers(tmp_path, "all")
     assert done.returncode == 0, done.stderr
-    assert targets == ["ubuntu2404-ready", "venv312", "test-main-all", "test312-all"]
+    assert targets == ["venv", "ubuntu2404-ready", "venv312", "test-main-all", "test312-all"]
     assert "summary of make test-all:" in done.stdout
 
 
 def test_without_what_the_ubuntu_tier_needs_make_test_skips_it_loudly(tmp_path) -> None:
     done, targets = tiers(tmp_path, "default", ready=3)
     assert done.returncode == 0, done.stderr
-    assert targets == ["ubuntu2404-ready", "test-main"]
+    assert targets == ["venv", "ubuntu2404-ready", "test-main"]
     assert done.stderr.count("NOTICE: the Ubuntu 24.04 tier is SKIPPED") == 2   # start and end
     assert "missing system packages: libqhull-dev" in done.stderr
     assert "tier ubuntu2404: SKIPPED" in done.stdout
@@ -72,13 +72,13 @@ def test_without_what_the_ubuntu_tier_needs_make_test_skips_it_loudly(tmp_path) 
 
 def test_make_test_all_fails_instead_of_skipping(tmp_path) -> None:
     done, targets = tiers(tmp_path, "all", ready=3)
-    assert done.returncode == 2 and targets == ["ubuntu2404-ready"], done.stdout
+    assert done.returncode == 2 and targets == ["venv", "ubuntu2404-ready"], done.stdout
 
 
 def test_a_failed_main_tier_stops_and_is_reported(tmp_path) -> None:
     done, targets = tiers(tmp_path, "default", main=1)
     assert done.returncode == 1
-    assert targets == ["ubuntu2404-ready", "venv312", "test-main"]
+    assert targets == ["venv", "ubuntu2404-ready", "venv312", "test-main"]
     assert "tier main (test-main): FAILED (exit code 1)" in done.stdout
     assert "(FAILED)" in done.stdout
 
