@@ -196,6 +196,9 @@ def test_replayed_image_installs_and_runs_a_scenario(image_root: Path) -> None:
     python = install_base_python(rebase.path("/usr/local"))
     base = host_environment(f"{python.parent}:/usr/bin:/bin")
     base["LD_LIBRARY_PATH"] = str(rebase.path("/usr/local/lib"))   # the image's ldconfig
+    # pip's byte-compiling of ~100 packages is not what the replay tests (it never fails an
+    # install); without it the replay takes less of make test's time
+    base["PIP_COMPILE"] = "0"              # = --no-compile (PIP_NO_COMPILE=1 would not be)
     env, workdir = replay(INSTRUCTIONS, rebase, base)
     assert workdir == rebase.path("/netmrac")
     venv_site = rebase.path("/opt/venv/lib/python3.11/site-packages")
