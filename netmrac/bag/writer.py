@@ -13,6 +13,7 @@ from pathlib import Path
 from types import TracebackType
 from typing import Literal
 
+import numpy as np
 import yaml
 from mcap.writer import LIBRARY_IDENTIFIER as MCAP_LIBRARY
 from mcap.writer import CompressionType
@@ -21,6 +22,7 @@ from mcap.records import MessageIndex
 
 from netmrac.bag.schema import message_definition, type_description_hash
 from netmrac.base.errors import ConfigError
+from netmrac.base.files import create_new_file, make_dir, write_file
 
 ROS_DISTRO = "jazzy"
 METADATA_VERSION = 9
@@ -124,7 +126,7 @@ class _WriteThroughFile:
     """
 
     def __init__(self, path: Path):
-        self._file = open(path, "xb", buffering=0)  # noqa: SIM115  (closed in close())
+        self._file = create_new_file(path)      # new, not through a link; closed in close()
 
     def write(self, data: bytes | bytearray | memoryview) -> int:
         view = memoryview(data)
@@ -181,6 +183,10 @@ class BagWriter:
         if compression not in _COMPRESSION:
             raise ConfigError(str(self.bag_dir), "compression", f"is {compression!r}",
                               allowed=", ".join(_COMPRESSION))
+        if self.bag_dir.is_symlink():
+            raise ConfigError(str(self.bag_dir), "", "is a symbolic link; a bag is written into "
+                              "a real directory, never through a link",
+                              allowed="a new bag directory")
         if self.bag_dir.exists() and (not self.bag_dir.is_dir() or any(self.bag_dir.iterdir())):
             raise ConfigError(str(self.bag_dir), "", "already exists and is not an empty directory",
                               allowed="a new bag directory")
@@ -188,7 +194,7 @@ class BagWriter:
         if Path(name).name != name or not name.endswith(".mcap"):
             raise ConfigError(str(self.bag_dir), "storage_name", f"is {name!r}",
                               allowed="a plain file name ending in .mcap")
-        self.bag_dir.mkdir(parents=True, exist_ok=True)
+        make_dir(self.bag_dir)
         self.mcap_path = self.bag_dir / name
         self._file = _WriteThroughFile(self.mcap_path)
         self._mcap = McapWriter(self._file, chunk_size=chunk_size,
@@ -260,17 +266,23 @@ class BagWriter:
         if log_time_ns > self._end_ns:
             self._end_ns = log_time_ns
 
-    def write_many(self, channel_ids: list[int], payloads: list[bytes], log_time_ns: int) -> None:
-        """Append the messages ``payloads`` on ``channel_ids``, all logged at ``log_time_ns``.
+    def write_many(self, channel_ids: list[int], payloads: list[bytes],
+                   log_time_ns: int | Sequence[int]) -> None:
+        """Append the messages ``payloads`` on ``channel_ids``, logged at ``log_time_ns`` (one
+        time for all, or one per message).
 
         The same records and indices as one :meth:`write` each; a recorder writes a batch of
         rounds at once, so the per-message work of the mcap writer (a record object, six
         stream writes) is done here with one pack per message.
         """
+        times = [int(log_time_ns)] * len(payloads) if isinstance(log_time_ns, (int, np.integer)) \
+            else [int(t) for t in log_time_ns]
+        if len(times) != len(payloads):
+            raise ValueError(f"{len(times)} log times for {len(payloads)} messages")
         fast = _fast_chunk(self._mcap)
         if fast is None or len(set(channel_ids) - self._by_channel.keys()) or self._closed:
-            for channel_id, data in zip(channel_ids, payloads):
-                self.write(channel_id, data, log_time_ns, log_time_ns)
+            for channel_id, data, at in zip(channel_ids, payloads, times):
+                self.write(channel_id, data, at, at)
             return
         builder, stats, finish, limit = fast
         pack, counts, by_channel = _MESSAGE_HEADER.pack, stats.channel_message_counts, \
@@ -280,33 +292,35 @@ class BagWriter:
             buffer, indices = builder.record_writer._buffer, builder.message_indices
             tell, put, first = buffer.tell, buffer.write, i
             while i < n:
-                channel_id, data = channel_ids[i], payloads[i]
+                channel_id, data, at = channel_ids[i], payloads[i], times[i]
                 index = indices.get(channel_id)
                 if index is None:
                     index = indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
-                index.records.append((log_time_ns, tell()))
-                put(pack(0x05, len(data) + 22, channel_id, 0, log_time_ns, log_time_ns))
+                index.records.append((at, tell()))
+                put(pack(0x05, len(data) + 22, channel_id, 0, at, at))
                 put(data)
                 counts[channel_id] += 1
                 by_channel[channel_id].count += 1
                 i += 1
                 if tell() > limit:
                     break
+            low, high = min(times[first:i]), max(times[first:i])
             if builder.num_messages == 0:
-                builder.message_start_time = log_time_ns
+                builder.message_start_time = low
             else:
-                builder.message_start_time = min(builder.message_start_time, log_time_ns)
-            builder.message_end_time = max(builder.message_end_time, log_time_ns)
+                builder.message_start_time = min(builder.message_start_time, low)
+            builder.message_end_time = max(builder.message_end_time, high)
             builder.num_messages += i - first
             finish()
         if n:
-            stats.message_start_time = log_time_ns if stats.message_count == 0 else \
-                min(stats.message_start_time, log_time_ns)
-            stats.message_end_time = max(stats.message_end_time, log_time_ns)
+            low, high = min(times), max(times)
+            stats.message_start_time = low if stats.message_count == 0 else \
+                min(stats.message_start_time, low)
+            stats.message_end_time = max(stats.message_end_time, high)
             stats.message_count += n
-            if self._start_ns is None or log_time_ns < self._start_ns:
-                self._start_ns = log_time_ns
-            self._end_ns = max(self._end_ns, log_time_ns)
+            if self._start_ns is None or low < self._start_ns:
+                self._start_ns = low
+            self._end_ns = max(self._end_ns, high)
 
     # -- metadata and attachments --------------------------------------------------------------
 
@@ -346,9 +360,8 @@ class BagWriter:
             self._mcap.finish()
         finally:
             self._file.close()
-        tmp = self.bag_dir / f"{METADATA_FILE}.tmp"
-        tmp.write_text(_dump_yaml({"rosbag2_bagfile_information": info}) + "\n", encoding="utf-8")
-        tmp.replace(self.bag_dir / METADATA_FILE)
+        write_file(self.bag_dir / METADATA_FILE,
+                   _dump_yaml({"rosbag2_bagfile_information": info}) + "\n")
 
     def __enter__(self) -> BagWriter:
         return self

@@ -16,7 +16,7 @@ from types import TracebackType
 
 ROS_HINT = "pip install 'netmrac[ros]' (or source a ROS 2 Jazzy installation)"
 
-PROVIDERS: dict[str, tuple[str, str]] = {
+PROVIDERS: dict[str, tuple[str, str | None]] = {
     # the plain install: pip install netmrac
     "numpy": ("numpy", ""),
     "scipy": ("scipy", ""),
@@ -40,13 +40,18 @@ PROVIDERS: dict[str, tuple[str, str]] = {
     "pytest": ("pytest", "test"),
     "xdist": ("pytest-xdist", "test"),
     "mcap_ros2": ("mcap-ros2-support", "test"),
+    # optional, in no extra: one feature uses it when it is there
+    "pandas": ("pandas", None),     # Trajectory.to_pandas
 }
 """Top-level module -> (the requirement of netmrac that brings it, its extra; "" = the plain
-install)."""
+install, None = no requirement of netmrac: ``pip install <distribution>``)."""
 
 
-def install_command(extra: str) -> str:
-    """The command that installs what ``extra`` ("" = the plain install) brings."""
+def install_command(extra: str | None, distribution: str = "") -> str:
+    """The command that installs what ``extra`` ("" = the plain install, None = the optional
+    ``distribution`` alone) brings."""
+    if extra is None:
+        return f"pip install {distribution}"
     if extra == "ros":
         return ROS_HINT
     return f"pip install 'netmrac[{extra}]'" if extra else "pip install netmrac"
@@ -61,6 +66,9 @@ def missing_module_message(exc: ModuleNotFoundError, who: str = "netmrac") -> st
     if name not in PROVIDERS:
         return None
     distribution, extra = PROVIDERS[name]
+    if extra is None:
+        return (f"{who} needs {distribution} ({name} is not installed), which netmrac does not "
+                f"install: {install_command(None, distribution)}")
     if extra:
         what = {"ros": "ROS 2", "test": "the test tools"}.get(extra, f"the [{extra}] extra")
         return (f"{who} needs {what} ({name} is not installed): install the [{extra}] extra, "

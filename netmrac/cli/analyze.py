@@ -12,16 +12,14 @@ ends with one line and exit code 2.
 from __future__ import annotations
 
 import argparse
-import json
 
-from netmrac.base.cli import number_arg
 from netmrac.base.errors import ConfigError
 from netmrac.cli.main import LOG
-from netmrac.cli.options import output_dir
+from netmrac.cli.options import output_dir, time_arg
 
 
-TIME_FROM = number_arg("--from", low=0.0)
-TIME_TO = number_arg("--to", low=0.0)
+TIME_FROM = time_arg("--from")
+TIME_TO = time_arg("--to")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -38,7 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help=f"analyse from simulated time T0 s on, {TIME_FROM.range} "
                         "(default: the start)")
     parser.add_argument("--to", dest="t1", type=TIME_TO, metavar="T1",
-                        help=f"analyse up to simulated time T1 s, {TIME_TO.range} and >= T0 "
+                        help=f"analyse up to simulated time T1 s, {TIME_TO.range}, >= T0 "
                         "(default: the end)")
     parser.add_argument("--scenario", metavar="FILE",
                         help="the scenario the run ran (with its graph), for bags without "
@@ -60,8 +58,12 @@ def run(args: argparse.Namespace) -> int:
                           "T1 >= T0")
     output_dir(args.plot, "--plot")
     fmt = "csv" if args.csv else "md" if args.md else "text"
+    args.bags = _distinct(args.bags)
     labels = unique_labels([bag_label(b) for b in args.bags])
     analyses = []
+    from netmrac.base.progress import Progress
+
+    progress = Progress("analyze", unit="bags", quiet=args.verbosity < 0, delay=2.0)
     for bag, label in zip(args.bags, labels):
         LOG.debug(f"reading {bag}")
         analysis = analyse_bag(bag, args.t0, args.t1, label, scenario=args.scenario,
@@ -69,10 +71,13 @@ def run(args: argparse.Namespace) -> int:
         for note in analysis.warnings:
             LOG.warning(note)
         analyses.append(analysis)
+        progress(len(analyses), len(args.bags))
 
     if args.json:
         reports = [a.report for a in analyses]
-        print(json.dumps(reports[0] if len(reports) == 1 else reports, indent=2))
+        from netmrac.base.text import json_text      # strict JSON: NaN is null
+
+        print(json_text(reports[0] if len(reports) == 1 else reports, indent=2))
     elif len(analyses) > 1:
         table = comparison_rows(analyses, wide=args.wide or fmt == "csv")
         print(render(table if args.wide or fmt != "text" else fit_labels(table), fmt))
@@ -106,3 +111,21 @@ def _print_one(analysis, fmt: str) -> None:
     for title, table in agent_tables(analysis.report):
         print(f"\n### {title}\n" if fmt == "md" else f"\n{title}")
         print(render(table, fmt))
+
+
+def _distinct(bags: list[str]) -> list[str]:
+    """``bags`` without repeats of one bag under another name (``runs/*/bag`` also matches
+    ``runs/latest/bag``, a link to the newest run): each bag once, under the name that is not
+    through a link when there is one, in the order of those names."""
+    import os
+
+    names: dict[str, list[str]] = {}
+    for bag in bags:
+        names.setdefault(os.path.realpath(bag), []).append(bag)
+    out = []
+    for real, same in names.items():
+        direct = [b for b in same if os.path.abspath(b) == real]
+        out.append((direct or same)[0])
+        if len(same) > 1:
+            LOG.debug(f"{', '.join(same)} are one bag ({real}): analysed once")
+    return sorted(out, key=bags.index)

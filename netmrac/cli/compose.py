@@ -22,6 +22,7 @@ from netmrac.cli.options import (add_mode_argument, add_scenario_arguments, add_
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Options of ``netmrac compose``."""
     from netmrac.launch.compose import DEFAULT_DOMAIN_ID, DEFAULT_IMAGE, MAX_ID, NETWORKS
+    from netmrac.graph.graph import MAX_AGENTS
     from netmrac.launch.environment import MAX_DOMAIN_ID
 
     add_scenario_arguments(parser)
@@ -39,8 +40,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="image built from docker/Dockerfile: [registry/]name[:tag], "
                         f"lower-case name (default {DEFAULT_IMAGE})")
     parser.add_argument("--group", type=int, default=0, metavar="K",
-                        help="K >= 1 agent nodes per container (default 0: one container per "
-                        "agent)")
+                        help=f"K agent nodes per container, 1..{MAX_AGENTS} (default 0: one "
+                        "container per agent)")
     parser.add_argument("--user", metavar="UID[:GID]",
                         help=f"the user the containers run as, ids in 0..{MAX_ID}, e.g. "
                         "\"$(id -u):$(id -g)\" to own out/ (default: the image's user, "

@@ -25,12 +25,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_mode_argument(parser)
     from netmrac.launch.domains import max_domain_id
     from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
+    from netmrac.graph.graph import MAX_AGENTS
     from netmrac.wire.node_tools import MAX_RT_PRIORITY
 
     parser.add_argument("--out", default="runs", metavar="DIR",
                         help="directory for run folders (created; default runs)")
     parser.add_argument("--group", type=int, default=0, metavar="K",
-                        help="K >= 1 agent nodes per process (default 0: one process per agent)")
+                        help=f"K agent nodes per process, 1..{MAX_AGENTS} (default 0: one "
+                        "process per agent)")
     parser.add_argument("--domain-id", type=int, metavar="N",
                         help=f"ROS_DOMAIN_ID, 0..{max_domain_id(DEFAULT_MAX_PARTICIPANTS)} "
                         "(default: a free one, reserved for the run)")
@@ -50,26 +52,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Launch the run, then print the summary of its bag; the run's exit code."""
-    from netmrac.launch.run import LaunchOptions, launch, parse_only
-    from netmrac.launch.summary import run_summary
+    from netmrac.launch.run import LaunchOptions, check_group, parse_only
+    from netmrac.launch.session import launch_and_keep, quiet_echo
 
-    if args.group < 0:
-        raise ConfigError("--group", "", f"is {args.group}", "K >= 1, or 0 for one per agent")
+    check_group(args.group)
     output_dir(args.out, "--out")
     scenario = load(args)
-    only = parse_only(args.only, scenario.m) if args.only else ()
+    only = parse_only(args.only, scenario.m) if args.only is not None else ()
     if only and args.domain_id is None:
         raise ConfigError("--only", "", "needs --domain-id: every host of the run must use "
                           "the same domain", "--domain-id N")
-    result = launch(scenario, LaunchOptions(mode=args.mode, out=Path(args.out), group=args.group,
-                                            domain_id=args.domain_id, window=args.window,
-                                            timeout=args.timeout, only=only,
-                                            discovery=args.discovery,
-                                            rt_priority=args.rt_priority,
-                                            verbosity=args.verbosity))
+    outcome = launch_and_keep(scenario, LaunchOptions(
+        mode=args.mode, out=Path(args.out), group=args.group, domain_id=args.domain_id,
+        window=args.window, timeout=args.timeout, only=only, discovery=args.discovery,
+        rt_priority=args.rt_priority, echo=True if args.verbosity >= 0 else quiet_echo))
+    result, summary = outcome.result, outcome.summary
     LOG.debug(f"run folder {result.run_dir}, ROS_DOMAIN_ID {result.domain_id}, node logs "
               f"in {result.run_dir / 'logs'}, params files in {result.run_dir / 'params'}")
-    summary = run_summary(result.bag, result.wall_s)
     if summary.problem:
         print(summary.problem, file=sys.stderr)
     for note in summary.warnings:
@@ -79,4 +78,5 @@ def run(args: argparse.Namespace) -> int:
         lines.pop(0)        # the blank line that separates the nodes' output
     for line in lines:
         print(line)
+    LOG.info(f"kept {result.run_dir / 'summary.md'} and summary.json")
     return result.code

@@ -29,6 +29,16 @@ def duration_arg(text: str) -> float:
     return check_number(_number("--duration", text), "--duration", "", low=0.0, low_open=True)
 
 
+def time_arg(option: str):
+    """An argparse type for a time in s (``--from``, ``--to``): a finite number."""
+    def parse(text: str) -> float:
+        from netmrac.base.yamlfile import check_number
+
+        return check_number(_number(option, text), option, "")
+
+    return with_range(parse, "a finite number")
+
+
 def window_arg(text: str) -> int:
     """``--window``: an integer in 1..MAX_WINDOW."""
     from netmrac.model.validate import check_window
@@ -64,6 +74,11 @@ def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=duration_arg, metavar="S",
                         help=f"simulated time T in s, {duration_arg.range}, whole rounds of "
                         "the scenario's delta (default: its timing.duration)")
+    parser.add_argument("--set", dest="settings", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="change a scenario field, checked as in the file (repeatable): "
+                             "tuner.gamma=2.0, tuner.kind=ht2, timing.dt=5e-4, "
+                             "plants.agents.3.num=[1,5]")
 
 
 def add_mode_argument(parser: argparse.ArgumentParser) -> None:
@@ -88,6 +103,8 @@ def add_sync_arguments(parser: argparse.ArgumentParser) -> None:
 
 def load(args: argparse.Namespace):
     """The scenario the parsed ``args`` name, with their ``--graph`` and ``--duration``."""
+    from netmrac.model.overrides import apply_settings
     from netmrac.model.scenario import load_scenario
 
-    return load_scenario(args.scenario, graph=args.graph, duration=args.duration)
+    scenario = load_scenario(args.scenario, graph=args.graph, duration=args.duration)
+    return apply_settings(scenario, getattr(args, "settings", None) or ())

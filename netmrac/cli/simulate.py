@@ -6,7 +6,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import time
 
 from netmrac.cli.main import LOG
@@ -36,11 +35,16 @@ def run(args: argparse.Namespace) -> int:
     LOG.debug(f"scenario {scenario.source}: {scenario.m} agents, graph "
               f"{scenario.graph.name}")
     t0 = time.perf_counter()
-    traj = simulate(scenario)
+    from netmrac.base.progress import Progress
+
+    traj = simulate(scenario, progress=Progress("simulate", quiet=args.verbosity < 0,
+                                                 delay=1.0))
     LOG.debug(f"simulated {len(traj.t)} samples in {time.perf_counter() - t0:.2f} s wall")
     report = norms_report(traj)
     if args.json:
-        print(json.dumps(report, indent=2))
+        from netmrac.base.text import json_text      # strict JSON: NaN is null
+
+        print(json_text(report, indent=2))
     else:
         print(describe(traj.meta))
         print(norms_table(report))

@@ -100,6 +100,7 @@ class ReplayOptions:
     timeline: str = "auto"
     wait_count: int = 1
     discovery_time: float = DISCOVERY_S
+    progress: bool = True      # a stderr progress line (messages, rate) after 2 s; not with -q
 
 
 def qos_from_offered(text: str, source: str = "offered_qos_profiles"):
@@ -275,6 +276,11 @@ def _stamp_of(message: RawMessage) -> int | None:
         raise ConfigError(message.topic, "", f"a {message.msg_type} message of "
                           f"{len(message.data)} bytes holds no stamp",
                           "a bag whose messages are what their topic's type says")
+    sec, nanosec = int.from_bytes(message.data[4:8], "little", signed=True), \
+        int.from_bytes(message.data[8:12], "little")
+    if nanosec >= 1_000_000_000:
+        raise ConfigError(message.topic, "", f"a message stamped {sec} s {nanosec} ns: nanosec "
+                          "is not below 10^9", "valid ROS times (nanosec in 0..999999999)")
     return stamp_ns(message.data)
 
 
@@ -328,6 +334,7 @@ class Player:
             self.clock_pub = node.create_publisher(Clock, CLOCK, plan.clock_qos)
         self.created = time.monotonic()
         self.published = 0
+        self.progress = None       # progress(done, total) in messages, every 200 of them
         self.lag: int | None = None        # see prepare()
 
     def all_publishers(self) -> list:
@@ -405,6 +412,9 @@ class Player:
                                   f"not a CDR {_type}", "a bag whose messages are what their "
                                   "topic's type says") from None
             self.published += 1
+            if self.progress is not None and self.published % 200 == 0:
+                total = self.plan.message_count
+                self.progress(min(self.published % total or total, total), total)
 
     def _messages(self) -> Iterator[RawMessage]:
         for message in self.bag.messages(self.topics):
@@ -438,6 +448,10 @@ def replay(plan: ReplayPlan, ros_args: list[str] | None = None, out=sys.stdout,
     try:
         node = rclpy.create_node("netmrac_replay")
         player = Player(node, plan)
+        if opts.progress:
+            from netmrac.base.progress import Progress
+
+            player.progress = Progress("replay", unit="messages", delay=2.0)
         player.prepare()
         timeline = ("simulated time (header stamps)" if plan.timeline == "sim"
                     else "recorded wall-clock times")
@@ -521,11 +535,15 @@ def check_replay_options(args) -> None:
     for option, value, low_open in (("--wait-timeout", args.wait_timeout, True),
                                     ("--discovery-time", args.discovery_time, False)):
         check_number(value, option, "", low=0.0, low_open=low_open, high=MAX_TIMEOUT)
+    top = max_domain_id(DEFAULT_MAX_PARTICIPANTS)
     if args.domain_id is not None:
-        top = max_domain_id(DEFAULT_MAX_PARTICIPANTS)
         if not 0 <= args.domain_id <= top:
             raise ConfigError("--domain-id", "", f"is {args.domain_id}", f"an integer in "
                               f"0..{top} (Fast DDS's port formula, as for netmrac launch)")
+    else:                   # the player joins the environment's domain: check it the same way
+        from netmrac.wire.environment import check_ros_environment
+
+        check_ros_environment(max_domain_id=top)
 
 
 def _main(argv: list[str] | None) -> int:
@@ -608,7 +626,8 @@ def run(args, ros_args: list[str] | None = None) -> int:
     check_replay_options(args)
     wait, count = _wait_request(args.wait_subscribers)
     opts = ReplayOptions(args.rate, args.loop, args.topics, args.clock, wait, args.wait_timeout,
-                         args.timeline, count, args.discovery_time)
+                         args.timeline, count, args.discovery_time,
+                         progress=getattr(args, "verbosity", 0) >= 0)
     plan = plan_replay(args.bag, opts)
 
     def terminate(signum, frame) -> None:

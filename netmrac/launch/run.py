@@ -14,9 +14,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from netmrac.base.errors import ConfigError, RunError
+from netmrac.base.errors import ConfigError, RunError, quote
 from netmrac.base.extras import require
-from netmrac.base.files import check_output_dir
+from netmrac.base.files import check_output_dir, create_new_file, make_dir, write_file
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
 from netmrac.wire.node_tools import (CREATED_LINE, EXIT_GRACE, FINISHED_LINE, MAX_RT_PRIORITY,
@@ -27,8 +27,8 @@ from netmrac.launch.domains import max_domain_id, reserve_domain
 from netmrac.launch.environment import MAX_DOMAIN_ID, child_environment
 from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
 from netmrac.launch.params_files import write_params_files
-from netmrac.launch.supervisor import (ChildSpec, Supervisor, cleanup_shm, install_signal_handlers,
-                                      problem_line, snapshot_shm)
+from netmrac.launch.supervisor import ChildSpec, Supervisor, cleanup_shm, install_signal_handlers, snapshot_shm
+from netmrac.launch.supervisor import failure_line
 
 READY_TIMEOUT = 60.0     # s for a node process to be matched (then one retry)
 MAX_PROCESSES = 30       # Fast DDS localhost discovery reaches ~32 participants per domain
@@ -47,7 +47,8 @@ class LaunchOptions:
     extra_env: dict = field(default_factory=dict)
     ready_timeout: float = READY_TIMEOUT   # s per start attempt of a node (then one retry)
     rt_priority: int = 0    # realtime: SCHED_FIFO priority of the agents' ticks; 0 = normal
-    verbosity: int = 0      # -1 (launch -q): of the nodes' output only warnings and errors
+    echo: bool = True       # copy the nodes' lines (progress included) to stdout; logs keep them
+    transport: str = "udp"  # Fast DDS transports of the nodes (netmrac.launch.fastdds)
 
 
 @dataclass
@@ -58,6 +59,7 @@ class LaunchResult:
     domain_id: int
     failures: list = field(default_factory=list)
     wall_s: float = 0.0
+    failure: str = ""       # the first failed node's last error line ("" if none)
 
 
 def check_distributable(scenario) -> None:
@@ -84,9 +86,20 @@ def check_rt_priority(priority, mode: str) -> None:
                           "no deadlines", "--mode realtime, or leave it out")
 
 
+def check_group(group) -> int:
+    """``--group K``: an integer in 0..MAX_AGENTS (0: one process per agent; K >= m puts
+    every agent into one process); else one ConfigError line."""
+    from netmrac.graph.graph import MAX_AGENTS
+
+    if isinstance(group, bool) or not isinstance(group, int) or not 0 <= group <= MAX_AGENTS:
+        raise ConfigError("--group", "", f"is {quote(group)}",
+                          f"K in 1..{MAX_AGENTS} agents per process, or 0 for one per agent")
+    return group
+
+
 def agent_groups(m: int, group: int) -> list[list[int]]:
     """Agent ids per process: one each, or ``group`` per process."""
-    size = group if group > 0 else 1
+    size = check_group(group) or 1
     ids = list(range(1, m + 1))
     return [ids[k:k + size] for k in range(0, m, size)]
 
@@ -106,7 +119,24 @@ def launch(scenario, opts: LaunchOptions) -> LaunchResult:
     check_options(opts, processes=len(groups) + 2)
     with reserve_domain(opts.domain_id) as domain:   # a refused --domain-id leaves nothing
         run_dir = _make_run_dir(scenario, opts)
+        point_latest(run_dir)
         return _launch(scenario, opts, groups, run_dir, domain)
+
+
+LATEST = "latest"
+"""``<out>/latest``: a symlink to the newest run folder of the output folder."""
+
+
+def point_latest(run_dir: Path) -> None:
+    """Point ``<out>/latest`` at ``run_dir`` (a relative symlink made as a temp link + rename,
+    so a link planted there is replaced, never followed; a real folder named ``latest`` is
+    left alone)."""
+    from netmrac.base.files import point_link
+
+    try:
+        point_link(run_dir.parent / LATEST, run_dir.name, option="--out")
+    except ConfigError as exc:       # the run goes on without the convenience link
+        print(f"warning: {exc}", file=sys.stderr, flush=True)
 
 
 def check_options(opts: LaunchOptions, processes: int = 0) -> None:
@@ -174,7 +204,7 @@ def _make_run_dir(scenario, opts: LaunchOptions) -> Path:
     for copy in range(1, 101):          # runs started in the same second: -2, -3, ...
         run_dir = out / run_folder_name(*names, copy)
         try:
-            run_dir.mkdir(parents=True, exist_ok=False)
+            make_dir(run_dir, exist_ok=False)
             break
         except FileExistsError:
             continue
@@ -199,10 +229,8 @@ into the bag's end record (``netmrac-end.json``)."""
 def _write_stop_note(path: Path, text: str) -> None:
     """Write down why the run stops (first reason wins); never fails the stop itself."""
     try:
-        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | os.O_CLOEXEC,
-                     0o644)
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text + "\n")
+        with create_new_file(path) as fh:          # first reason wins: O_EXCL, no link
+            fh.write((text + "\n").encode("utf-8"))
     except OSError:                  # e.g. a full disk: the bag then says "stopped" only
         pass
 
@@ -218,10 +246,10 @@ def _launch(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> Lau
 
 
 def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> LaunchResult:
-    (run_dir / "scenario.yaml").write_text(scenario.text_beside("graph.yaml"))
-    (run_dir / "graph.yaml").write_text(scenario.graph_text)
+    write_file(run_dir / "scenario.yaml", scenario.text_beside("graph.yaml"))
+    write_file(run_dir / "graph.yaml", scenario.graph_text)
     bag = run_dir / "bag"
-    (run_dir / "logs").mkdir(exist_ok=True)
+    make_dir(run_dir / "logs")
     stop_note = run_dir / "logs" / STOP_NOTE
     laplacian = scenario.error_form == "laplacian"
     info = {"scenario": scenario.name, "graph": scenario.graph.name, "mode": opts.mode,
@@ -241,17 +269,18 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                                 groups=groups)
     py = sys.executable
     env = child_environment(domain.domain_id, log_dir=run_dir / "logs" / "ros",
-                            discovery=opts.discovery)
+                            discovery=opts.discovery, transport=opts.transport)
     env.update(opts.extra_env)
     _write_environment(run_dir / "logs" / "environment.json", env)
-    if opts.verbosity >= 0:
+    if opts.echo is True:           # -q (a filtered echo): results, warnings, errors only
         print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
               f"{scenario.m} agents in {len(groups)} processes)", flush=True)
     shm_before = snapshot_shm()
     # ready_line: the node is matched and waits for time; alive_line: Node() was created (a
     # Fast DDS start-up deadlock happens before it; a node past it is only waiting for others)
     specs = [ChildSpec("recorder", [py, "-m", "netmrac.bag.recorder", "--ros-args",
-                                    "--params-file", str(params["recorder"])], env,
+                                    "--params-file", str(params["recorder"]),
+                                    *_log_name("recorder")], env,
                        ready_line="READY recorder", ready_timeout=opts.ready_timeout,
                        alive_line=CREATED_LINE, done_line=FINISHED_LINE)]
     agent_env = env | ({RT_PRIORITY_VARIABLE: str(opts.rt_priority)} if opts.rt_priority else {})
@@ -259,14 +288,15 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
         name = agent_node(ids[0]) if len(ids) == 1 else f"agents_{_id_text(ids)}"
         specs.append(ChildSpec(name, [py, "-m", "netmrac.agent.node", "--agents",
                                       _id_text(ids), "--ros-args", "--params-file",
-                                      str(params["agents"])], agent_env,
+                                      str(params["agents"]), *_log_name(name)], agent_env,
                                ready_line=f"READY {agent_node(ids[-1])}",
                                ready_timeout=opts.ready_timeout, alive_line=CREATED_LINE,
                                done_line=FINISHED_LINE))
     # the leader is up once its node exists: its READY waits for every other node (and, with
     # --only, for other hosts), which is not a start-up failure of the leader
     specs.append(ChildSpec("leader", [py, "-m", "netmrac.leader.node", "--ros-args",
-                                      "--params-file", str(params["leader"])], env,
+                                      "--params-file", str(params["leader"]),
+                                      *_log_name("leader")], env,
                            ready_line=CREATED_LINE, ready_timeout=opts.ready_timeout,
                            done_line=FINISHED_LINE))
     if opts.only:
@@ -277,14 +307,17 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
         _write_stop_note(stop_note, f"the launcher got {signal.Signals(signum).name}")
 
     with Supervisor(run_dir / "logs", pass_fds=[domain.fileno()], spared={"recorder"},
-                    echo=True if opts.verbosity >= 0 else problem_line) as sup:
+                    echo=opts.echo) as sup:
         restore = install_signal_handlers(sup.request_stop, on_signal=note_signal)
         try:
             result.code, result.failures = _supervise(sup, specs)
             if result.failures:
                 first = result.failures[0][0]
-                _write_stop_note(stop_note, f"stopped by the launcher: {first} failed"
-                                 if isinstance(first, str) and len(first) < 40 else
+                named = isinstance(first, str) and len(first) < 40
+                result.failure = _last_error(sup, first, fallback=False) \
+                    if named and first in sup.names() else str(first)
+                _write_stop_note(stop_note, f"stopped by the launcher: {first} failed" + (
+                    f": {result.failure}" if result.failure else "") if named else
                                  "stopped by the launcher: the start failed")
         finally:
             others = [s.name for s in specs if s.name != "recorder" and s.name in sup.names()]
@@ -299,9 +332,15 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
         _report_failure_round(result, scenario, last)
         _report_first_stopped(result, scenario, last)
     removed = cleanup_shm(shm_before)
-    if removed and opts.verbosity >= 0:
+    if removed and opts.echo is True:
         print(f"removed {len(removed)} shared-memory leftovers", flush=True)
     return result
+
+
+def _log_name(node: str) -> list[str]:
+    """rcl's ``--log-file-name``: ``logs/ros/<node>_<pid>_<time>.log`` instead of
+    ``python_<pid>_<time>.log``."""
+    return ["--log-file-name", node]
 
 
 ENV_RECORDED = ("ROS_", "RMW_", "FASTRTPS_", "FASTDDS_", "NETMRAC_", "RCUTILS_",
@@ -310,9 +349,9 @@ ENV_RECORDED = ("ROS_", "RMW_", "FASTRTPS_", "FASTDDS_", "NETMRAC_", "RCUTILS_",
 
 def _write_environment(path: Path, env: dict) -> None:
     """Record the ROS/DDS part of the node environment of the run (not the user's whole env)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+    make_dir(path.parent)
     chosen = {k: v for k, v in sorted(env.items()) if k.startswith(ENV_RECORDED)}
-    path.write_text(json.dumps(chosen, indent=2) + "\n")
+    write_file(path, json.dumps(chosen, indent=2) + "\n")
 
 
 def _report_failure_round(result: LaunchResult, scenario, last: dict[str, int] | None) -> None:
@@ -384,7 +423,11 @@ def _report_first_stopped(result: LaunchResult, scenario, last: dict[str, int] |
 def parse_only(text: str, m: int) -> tuple[str, ...]:
     """``leader,recorder`` / ``agents:1-4`` / ``agent_3,agents:5-6`` -> node names."""
     names: list[str] = []
-    for part in filter(None, (p.strip() for p in text.split(","))):
+    parts = [p.strip() for p in str(text).split(",")]
+    if "" in parts:
+        raise ConfigError("--only", "", f"{quote(text)} holds an empty name",
+                          "a comma list of leader, recorder, agent_<i>, agents:<i>-<j>")
+    for part in parts:
         if part in ("leader", "recorder"):
             names.append(part)
         elif part.startswith("agents:") or part.startswith("agent_"):
@@ -403,6 +446,10 @@ def parse_only(text: str, m: int) -> tuple[str, ...]:
                               "a comma list of leader, recorder, agent_<i>, agents:<i>-<j>")
     if not names:
         raise ConfigError("--only", "", "selects no node", "leader, recorder, agents:1-4")
+    twice = sorted({n for n in names if names.count(n) > 1})
+    if twice:
+        raise ConfigError("--only", "", f"names {', '.join(twice)} more than once",
+                          "each node once: leader, recorder, agent_3, agents:1-4")
     return tuple(names)
 
 
@@ -443,6 +490,16 @@ def _stop_hung_in_teardown(sup: Supervisor) -> None:
                   flush=True)
 
 
+def _last_error(sup: Supervisor, name: str, fallback: bool = True) -> str:
+    """The last ``error:`` line of child ``name`` (without the prefix); else (``fallback``)
+    its last line, or ""."""
+    lines = [ln for ln in sup.output(name) if ln.strip()]
+    errors = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")]
+    if errors:
+        return errors[-1]
+    return (lines[-1] if lines else "(no output)") if fallback else ""
+
+
 def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
     """Start everything, wait for the end; 0, 130 (interrupted) or 1 (a node failed).
 
@@ -464,10 +521,7 @@ def _supervise(sup: Supervisor, specs: list[ChildSpec]) -> tuple[int, list]:
         failed = sup.failed()
         if failed:
             name, code = failed[0]
-            lines = [ln for ln in sup.output(name) if ln.strip()]
-            last = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")][-1:] \
-                or lines[-1:] or ["(no output)"]
-            print(f"error: {name} failed (exit code {code}): {last[0]}", file=sys.stderr,
+            print(f"error: {failure_line(name, code, sup.output(name))}", file=sys.stderr,
                   flush=True)
             return 1, failed
         running = sup.running()

@@ -30,7 +30,6 @@ import atexit
 import collections
 import fnmatch
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -43,6 +42,7 @@ from pathlib import Path
 from typing import IO, TextIO
 
 from netmrac.base.errors import RunError
+from netmrac.base.files import make_dir, open_output
 from netmrac.wire.node_tools import LAUNCHER_PID_VARIABLE
 
 DEFAULT_READY_TIMEOUT = 20.0
@@ -105,6 +105,25 @@ class ChildSpec:
     done_line: str | None = None
 
 
+def failure_line(name: str, code: int, lines: Sequence[str]) -> str:
+    """``<name> failed (exit code N): <why>``: the child's own ``error:`` line; for a child
+    killed by a signal that printed none, the signal, and its last output only as such (the
+    last line of a killed node is no reason)."""
+    lines = [ln for ln in lines if ln.strip()]
+    errors = [ln[len("error: "):] for ln in lines if ln.startswith("error: ")]
+    if errors:
+        return f"{name} failed (exit code {code}): {errors[-1]}"
+    last = f"; its last output was: {lines[-1]}" if lines else "; it printed nothing"
+    if code < 0:
+        try:
+            signame = signal.Signals(-code).name
+        except ValueError:
+            signame = f"signal {-code}"
+        return (f"{name} failed (exit code {code}): killed by {signame}, not stopped by the "
+                f"launcher (the node printed no error){last}")
+    return f"{name} failed (exit code {code}) without an error line{last}"
+
+
 class _Child:
     """One attempt at running a :class:`ChildSpec` (internal bookkeeping)."""
 
@@ -147,17 +166,6 @@ def _kill_leftovers() -> None:
         sup.kill_all()
 
 
-PROBLEM_LINE = re.compile(r"^(error|warning|fatal)\b|\[(WARN|WARNING|ERROR|FATAL)\]|Traceback",
-                          re.IGNORECASE)
-"""A child line that reports a problem: ``error: ...``/``warning: ...`` (netmrac's own), a ROS
-log line of level WARN or above, a traceback."""
-
-
-def problem_line(line: str) -> bool:
-    """Whether a child's ``line`` reports a problem (:data:`PROBLEM_LINE`)."""
-    return PROBLEM_LINE.search(line) is not None
-
-
 class Supervisor:
     """The child processes of one run.
 
@@ -168,8 +176,7 @@ class Supervisor:
         omitted.
     echo : bool or callable
         Copy every child line, prefixed ``[name] ``, to ``out``; a callable ``echo(line)``
-        picks the lines to copy (:func:`problem_line`: only warnings and errors, ``launch
-        -q``). The log files and :meth:`output` keep every line either way.
+        chooses the lines (e.g. all but progress lines).
     out : text stream, optional
         Where to echo; the current ``sys.stdout`` (looked up at each line) if omitted.
     pass_fds : sequence of int
@@ -254,16 +261,23 @@ class Supervisor:
                 break
             pending.append(self._spawn(spec, 1))
 
+        ready: list[_Child] = []
         while pending:
             if self._stop_requested:
                 raise RunError("start of the run interrupted by a stop request "
                                f"(not ready: {', '.join(c.name for c in pending)})")
+            # a child that was ready and failed meanwhile is why the others wait: say so now
+            for child in ready:
+                code = child.proc.poll()
+                if code not in (None, 0) and not child.stop_requested:
+                    raise RunError(failure_line(child.name, code, list(child.lines)))
             retry: list[_Child] = []
             with self._cond:
                 now = time.monotonic()
                 for child in list(pending):
                     if child.ready:
                         pending.remove(child)
+                        ready.append(child)
                     elif child.eof and child.exited() or now >= self._deadline(child, pending):
                         pending.remove(child)
                         retry.append(child)
@@ -322,9 +336,9 @@ class Supervisor:
         log: IO[str] | None = None
         log_path: Path | None = None
         if self.log_dir is not None:
-            self.log_dir.mkdir(parents=True, exist_ok=True)
+            make_dir(self.log_dir, user_named=True)
             log_path = self.log_dir / f"{spec.name}.log"
-            log = open(log_path, "w" if attempt == 1 else "a", encoding="utf-8", buffering=1)
+            log = open_output(log_path, append=attempt > 1)   # never through a planted link
         try:
             env = dict(spec.env if spec.env is not None else os.environ)
             env["NETMRAC_ATTEMPT"] = str(attempt)   # which start attempt (logs, test hooks)
@@ -391,7 +405,7 @@ class Supervisor:
                 child.log.write(line + "\n")
             except (OSError, ValueError):
                 child.log = None
-        if self.echo is True or (callable(self.echo) and self.echo(line)):
+        if self.echo and (self.echo is True or self.echo(line)):
             with self._out_lock:
                 out = self._out if self._out is not None else sys.stdout
                 try:

@@ -34,8 +34,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from netmrac.base.errors import ConfigError
+from netmrac.base.errors import ConfigError, quote
 from netmrac.base.files import path_exists
+from netmrac.base.text import check_free_text, check_name
 from netmrac.model.defaults import ERROR_FORMS, FILTER_INPUTS, NORM_SCOPES
 from netmrac.model.impairments import Impairments, LinkImpairment, Silence, link_name
 from netmrac.model.matching import theta_star
@@ -55,6 +56,10 @@ TOP_KEYS = ("name", "description", "graph", "leader", "reference", "plants", "di
 IMPAIRMENT_KEYS = ("seed", "drop", "delay", "random_delay", "links", "silent")
 LINK_KEYS = ("drop", "delay", "random_delay")
 LINK_NAME = re.compile(r"^\s*(\d+)\s*<-\s*(\d+|leader)\s*$")
+CHANGED_IN_PYTHON = " (changed in Python)"
+"""Appended to the source of a scenario changed with :meth:`Scenario.with_` (messages say so)."""
+CHANGED_WITH_SET = " (changed with --set)"
+"""Appended to the source of a scenario changed by ``--set`` on the command line."""
 
 
 def paper_plant(m: int, i: int) -> TransferFunction:
@@ -98,9 +103,11 @@ class Scenario:
     name : str
         The scenario's ``name:``.
     source : str
-        Where it came from (file name or ``"<bag>:scenario.yaml"``); used in messages.
+        Where it came from (file name, ``"<bag>:scenario.yaml"``, or ``"<file> (changed in
+        Python)"`` after :meth:`with_`); used in messages.
     text, graph_text : str
-        The scenario and graph files as YAML text (what a bag and a run folder store).
+        The scenario and graph files as YAML text (what a bag and a run folder store);
+        :meth:`save` writes them.
     graph : Graph
         The communication graph; ``graph.m`` followers.
     leader : TransferFunction
@@ -128,6 +135,10 @@ class Scenario:
     data : dict
         The parsed scenario file the fields were built from (what :meth:`with_` edits).
 
+    ``==`` compares what runs: the name and every validated field (graph, leader, reference,
+    plants, tuner, timing, impairments, ...), not where the scenario came from, its comments
+    or the layout of its texts; ``load_scenario(s.save(path)) == s``.
+
     Examples
     --------
     >>> import netmrac as nm
@@ -139,10 +150,10 @@ class Scenario:
     """
 
     name: str
-    source: str
-    text: str
+    source: str = field(compare=False)
+    text: str = field(compare=False)
     graph: Graph
-    graph_text: str
+    graph_text: str = field(compare=False)
     leader: TransferFunction
     reference: Reference
     agents: tuple[AgentSpec, ...]
@@ -160,24 +171,80 @@ class Scenario:
     def m(self) -> int:
         return len(self.agents)
 
-    def text_beside(self, graph_file: str = "graph.yaml") -> str:
-        """The scenario's text with ``graph:`` naming ``graph_file``, for a folder that keeps
-        scenario.yaml and graph.yaml side by side (a run folder, compose's params/): either
-        loads from there, e.g. ``analyze --scenario runs/<run>/scenario.yaml``. The line is
-        replaced in place (comments stay); if that does not give the same mapping, the file
-        is dumped from its data."""
+    def to_yaml(self, graph_file: str = "graph.yaml") -> str:
+        """The scenario file, with ``graph:`` naming ``graph_file`` (relative to it).
+
+        What :meth:`save`, a run folder and compose's params/ write beside the graph's text
+        (:attr:`graph_text`), so that either loads from there (``analyze --scenario
+        runs/<run>/scenario.yaml``). The ``graph:`` line of :attr:`text` is replaced in place
+        (comments stay); if that does not give the same mapping, the file is dumped from its
+        data. ``load_scenario`` of the result (with the graph beside it) equals ``self``.
+        """
         wanted = {**self.data, "graph": graph_file}
         lines = self.text.splitlines(keepends=True)
         at = [k for k, line in enumerate(lines) if re.match(r"graph\s*:", line)]
         if len(at) == 1:
-            lines[at[0]] = f"graph: {graph_file}\n"
+            lines[at[0]] = f"graph: {_yaml_scalar(graph_file)}\n"
             text = "".join(lines)
             try:
                 if parse_yaml(text, self.source) == wanted:
                     return text
             except ConfigError:
                 pass
-        return yaml.safe_dump(wanted, sort_keys=False)
+        return yaml.safe_dump(wanted, sort_keys=False, default_flow_style=None, width=100)
+
+    def text_beside(self, graph_file: str = "graph.yaml") -> str:
+        """:meth:`to_yaml` (its older name)."""
+        return self.to_yaml(graph_file)
+
+    def save(self, path: str | Path, *, graph_file: str | None = None) -> Path:
+        """Write the scenario file to ``path`` and its graph file beside it.
+
+        Parameters
+        ----------
+        path : str or Path
+            The scenario file to write (e.g. ``"study/gamma2.yaml"``); its folder is created
+            if missing. An existing file is replaced (never written through a link).
+        graph_file : str, optional
+            Name of the graph file in the same folder; default ``<stem>.graph.yaml``
+            (``gamma2.graph.yaml``), so that several scenarios can share a folder.
+
+        Returns
+        -------
+        Path
+            ``path``: ``load_scenario(s.save(p)) == s``, and ``netmrac launch p`` runs it.
+
+        Raises
+        ------
+        ConfigError
+            ``path`` or the graph file cannot be written (one line naming it).
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> s = nm.load_scenario("paper_m1").with_(tuner={"gamma": 2.0})
+        >>> p = s.save("study/gamma2.yaml")                      # doctest: +SKIP
+        >>> nm.load_scenario(p) == s                             # doctest: +SKIP
+        True
+        """
+        from netmrac.base.files import make_dir, write_file
+
+        path = Path(path)
+        name = graph_file if graph_file is not None else f"{path.stem}.graph.yaml"
+        if not name or Path(name).name != name or name in (".", ".."):
+            raise ConfigError("Scenario.save", "graph_file", f"is {name!r}",
+                              "a file name without folders, e.g. graph.yaml")
+        if name == path.name:
+            raise ConfigError("Scenario.save", "graph_file", f"is {name!r}, the scenario "
+                              "file itself", "another file name")
+        try:
+            make_dir(path.parent, user_named=True)
+        except OSError as exc:
+            raise ConfigError("Scenario.save", "path", f"{quote(str(path.parent), 160)}: "
+                              f"{exc.strerror or exc}", "a folder that can be written") from None
+        write_file(path.parent / name, self.graph_text, option="Scenario.save")
+        write_file(path, self.to_yaml(name), option="Scenario.save")
+        return path
 
     def agent(self, agent_id: int) -> AgentSpec:
         return self.agents[agent_id - 1]
@@ -227,9 +294,9 @@ class Scenario:
         data = copy.deepcopy(self.data)
         for key, value in sections.items():
             if key not in TOP_KEYS or key == "graph":
-                raise ConfigError(self.source, key, "is not a scenario section",
+                raise ConfigError(changed_source(self.source), key, "is not a scenario section",
                                   ", ".join(k for k in TOP_KEYS if k != "graph"))
-            value = _plain(value)
+            value = _plain(value, key)
             if value is None:
                 data.pop(key, None)
             elif isinstance(value, dict) and isinstance(data.get(key), dict):
@@ -239,7 +306,7 @@ class Scenario:
         if duration is not None:
             timing = data.get("timing")
             data["timing"] = {**(timing if isinstance(timing, dict) else {}),
-                              "duration": _plain(duration)}
+                              "duration": _plain(duration, "duration")}
         g, graph_text = self.graph, self.graph_text
         if isinstance(graph, Graph):
             g, graph_text = graph, dump_graph_yaml(graph)
@@ -248,8 +315,16 @@ class Scenario:
             path = shipped.graph_path(graph)
             g, graph_text = read_graph_file(path)
             data["graph"] = str(Path(path).resolve())
+        return self._rebuilt(data, g, graph_text)
+
+    def _rebuilt(self, data: dict, g: Graph | None = None, graph_text: str | None = None,
+                 how: str = CHANGED_IN_PYTHON) -> "Scenario":
+        """The scenario of the file mapping ``data`` (on this graph unless given), validated,
+        named as changed (:func:`changed_source`)."""
         text = yaml.safe_dump(data, sort_keys=False, default_flow_style=None, width=100)
-        return build_scenario(data, text, self.source, g, graph_text)
+        return build_scenario(data, text, changed_source(self.source, how),
+                              self.graph if g is None else g,
+                              self.graph_text if graph_text is None else graph_text)
 
     def replace(self, **changes: Any) -> "Scenario":
         """A copy with changed fields (``timing=Timing(...)``, ``tuner=...``), validated.
@@ -299,19 +374,74 @@ class Scenario:
                 sections.setdefault("adaptation", {})[name] = value
         whole = {k: sections.pop(k) for k in ("reference", "impairments") if k in sections}
         if whole:      # these replace their section instead of merging into it
-            base = base.with_(**{k: None for k in whole}).with_(**whole)
+            data = copy.deepcopy(base.data)
+            data.update(_plain(whole, "Scenario.replace"))
+            base = base._rebuilt(data)
         return base.with_(**sections)
 
 
-def _plain(value: Any) -> Any:
-    """``value`` as YAML would hold it: tuples and arrays as lists, numpy scalars as numbers."""
-    if isinstance(value, dict):
-        return {k: _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple, np.ndarray)):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        return value.item()
+def changed_source(source: str, how: str = CHANGED_IN_PYTHON) -> str:
+    """The ``source`` of a scenario changed in code: the file it started from is named, but not
+    as if it said what now runs (``paper_m1.yaml (changed in Python)``)."""
+    return source if source.endswith((CHANGED_IN_PYTHON, CHANGED_WITH_SET)) else source + how
+
+
+def _yaml_scalar(text: str) -> str:
+    """``text`` as a YAML scalar on one line (quoted when YAML would read it otherwise)."""
+    return yaml.safe_dump(text, default_style=None).splitlines()[0] \
+        if yaml.safe_load(text) != text or ":" in text or "#" in text else text
+
+
+def require_scenario(value: Any, where: str, field: str = "scenario") -> "Scenario":
+    """``value`` if it is a :class:`Scenario`; else one ConfigError line saying how to make one
+    (the Python API is an edge like the command line: never an AttributeError from inside)."""
+    if not isinstance(value, Scenario):
+        hint = f"; load it first: load_scenario({quote(value)})" if isinstance(value, str) else ""
+        raise ConfigError(where, field, f"is {quote(value)}, a {type(value).__name__}{hint}",
+                          "a Scenario (netmrac.load_scenario(...), Scenario.with_(...))")
     return value
+
+
+def _plain(value: Any, field: str, depth: int = 0) -> Any:
+    """``value`` as a scenario file would hold it, or one ConfigError line naming ``field``.
+
+    Mappings (text or integer keys), lists, tuples and arrays, text, booleans, None and real
+    numbers (numpy scalars, ``Decimal``, ``Fraction`` as floats; integers stay integers) are
+    what YAML holds; anything else (a complex number, a callable, a set, bytes) is refused, and
+    so is nesting deeper than a file may (a recursive or 5000-deep dict), before any recursion
+    limit is reached. The values are then checked like a file's by :func:`build_scenario`.
+    """
+    from decimal import Decimal
+    from numbers import Integral, Real
+
+    from netmrac.base.yamlfile import MAX_NESTING
+
+    where = "Scenario.with_"
+    if depth > MAX_NESTING:
+        raise ConfigError(where, field, f"nests deeper than {MAX_NESTING} levels (a recursive "
+                          "or runaway structure)", f"values nested at most {MAX_NESTING} levels")
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, Integral) and not isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (Real, Decimal)) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            if isinstance(k, np.generic):
+                k = k.item()
+            if isinstance(k, bool) or not isinstance(k, (str, int)):
+                raise ConfigError(where, field, f"has the key {quote(k)}",
+                                  "text or integer keys, as in a scenario file")
+            out[k] = _plain(v, f"{field}.{k}", depth + 1)
+        return out
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return [_plain(v, f"{field}[{n}]", depth + 1) for n, v in enumerate(value)]
+    raise ConfigError(where, field, f"is {quote(value)}, a {type(value).__name__}",
+                      "what a scenario file holds: numbers, text, true/false, lists, mappings")
 
 
 def _reference_section(ref: Reference) -> dict[str, Any]:
@@ -384,7 +514,9 @@ def build_scenario(data: Any, text: str, source: str, g: Graph, graph_text: str,
                    duration: float | None = None) -> Scenario:
     """Validate the parsed scenario mapping ``data`` against graph ``g``."""
     top = Fields(data, source, "", TOP_KEYS)
-    name = top.text("name")
+    name = check_name(top.raw("name"), source, "name")
+    if top.has("description"):
+        check_free_text(top.raw("description"), source, "description")
     leader = _transfer_function(top.sub("leader", ("num", "den")), leader=True)
     reference = _reference(top.sub("reference", ("kind", "amplitude", "offset", "start",
                                                  "period", "frequency_hz", "phase",
@@ -498,7 +630,7 @@ def _link(f: Fields, key: str, name: Any, g: Graph | None,
     """(receiver, sender) of a link name ``"i<-j"`` that exists in ``g``."""
     match = LINK_NAME.match(name) if isinstance(name, str) else None
     if match is None:
-        raise f.error(key, f"{name!r} is not a link name", '"i<-j" with agent ids, or "i<-leader"')
+        raise f.error(key, f"{quote(name)} is not a link name", '"i<-j" with agent ids, or "i<-leader"')
     receiver = int(match.group(1))
     sender: int | str = match.group(2) if match.group(2) == LEADER else int(match.group(2))
     if g is None:
@@ -569,7 +701,11 @@ def _agents(top: Fields, g: Graph, leader: TransferFunction, poles, bias: bool,
         raise pf.error("agents", "must be a mapping of agent id to plant",
                        "{3: {num: [...], den: [...]}}")
     for key in overrides_raw:
-        if isinstance(key, bool) or not isinstance(key, int) or not 1 <= key <= g.m:
+        if isinstance(key, bool) or not isinstance(key, int):      # 2.0, '2', true: no id
+            raise ConfigError(top.source, f"plants.agents.{key}",
+                              f"the key {quote(key)} ({type(key).__name__}) is not an agent id",
+                              f"integer agent ids 1..{g.m}, written without quotes or a point")
+        if not 1 <= key <= g.m:
             raise ConfigError(top.source, f"plants.agents.{key}",
                               f"names an agent the graph {g.source} does not have",
                               f"agent ids 1..{g.m}")

@@ -35,7 +35,8 @@ import numpy as np
 
 from netmrac.base.cli import ArgumentParser, number_arg
 from netmrac.base.errors import ConfigError, run_cli
-from netmrac.base.files import path_exists
+from netmrac.base.files import make_dir, path_exists, write_file
+from netmrac.base.progress import Progress
 from netmrac.paper import cells as C
 from netmrac.paper import defects, figures, search, sweep, tables, verdicts
 
@@ -104,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
                           "tests/netmrac_launch/test_impaired_sync.py)",
                           "--ros with --table t3 | t2 | all")
     try:
-        out.mkdir(parents=True, exist_ok=True)
+        make_dir(out, user_named=True)
     except OSError as exc:
         raise ConfigError("--out", "", f"cannot create {out} ({exc.strerror})",
                           "a directory (created)") from None
@@ -128,28 +129,6 @@ def _select_file_backend() -> None:
         matplotlib.use("Agg")
 
 
-class Progress:
-    """A single stderr line ``label  42% (8400/20000 rounds, 3 s)`` updated in place.
-
-    On a terminal it is redrawn every 0.2 s; otherwise a line is printed every 10 s.
-    """
-
-    def __init__(self, label: str, *, quiet: bool = False):
-        self.label, self.t0, self.last = label, time.monotonic(), 0.0
-        self.tty = sys.stderr.isatty()
-        self.quiet = quiet
-
-    def __call__(self, done: int, total: int) -> None:
-        now = time.monotonic()
-        if self.quiet or (done < total and now - self.last < (0.2 if self.tty else 10.0)):
-            return
-        self.last = now
-        text = (f"{self.label}  {100 * done / max(total, 1):3.0f}% ({done}/{total} rounds, "
-                f"{now - self.t0:.0f} s)")
-        print(("\r" if self.tty else "") + text, end="" if self.tty and done < total else "\n",
-              file=sys.stderr, flush=True)
-
-
 @dataclass
 class Output:
     """Where the results go, and whether progress and ``wrote <file>`` lines are printed
@@ -158,6 +137,7 @@ class Output:
     directory: Path
     quiet: bool = False
     verbose: bool = False
+    t_note: str = ""        # appended to every figure's title (a T that is not the paper's)
 
     def note(self, text: str) -> None:
         """Print a human message (not with ``-q``)."""
@@ -176,12 +156,15 @@ class Output:
     def write(self, name: str, data: dict, markdown: list[str]) -> None:
         """Write ``<name>.json`` and ``<name>.md``."""
         base = self.directory / name
-        (self.directory / f"{name}.json").write_text(json.dumps(data, indent=1, default=_json))
-        (self.directory / f"{name}.md").write_text("\n".join(markdown) + "\n")
+        write_file(self.directory / f"{name}.json", json.dumps(data, indent=1, default=_json))
+        write_file(self.directory / f"{name}.md", "\n".join(markdown) + "\n")
         self.note(f"wrote {base}.json, {base}.md")
 
     def figure(self, fig: Figure, name: str) -> Path:
         """Write ``fig`` as the PNG ``name``."""
+        title = getattr(fig, "_suptitle", None)
+        if self.t_note and title is not None and self.t_note not in title.get_text():
+            fig.suptitle(title.get_text() + self.t_note, fontsize=title.get_fontsize())
         path = figures.save_figure(fig, self.directory / name)
         self.note(f"wrote {path}")
         return path
@@ -295,12 +278,28 @@ def table_figures(output: Output, results, form: str) -> None:
         output.figure(figures.figure2b(results, form), f"fig2b_{form}.png")
 
 
+def duration_note(output: Output, timing: dict | None, markdown: list[str]) -> None:
+    """When T is not the paper's: say so on the console and in the Markdown, and mark every
+    figure's title (``output.t_note``); the norms then cover a different run."""
+    paper_t = C.paper_scenario("star", 1).timing.duration
+    t = (timing or {}).get("duration")
+    if t is None or float(t) == paper_t:
+        return
+    text = (f"T = {float(t):g} s, not the paper's {paper_t:g} s: the norms cover {float(t):g} s "
+            "of each run, so their ratios to the paper's values and the verdicts do not compare "
+            "like with like")
+    print(text)
+    markdown += ["", f"**{text}.**"]
+    output.t_note = f" [T = {float(t):g} s, paper: {paper_t:g} s]"
+
+
 def run_tables(output: Output, table: str, forms, timing=None, *, ros: bool = False) -> int:
     """Tables T3 and/or T2 with verdicts and figures; ``paper.json``, ``paper.md``."""
     coupling = (timing or {}).get("coupling", "sampled")
     markdown = ["# Tables T3 and T2 of the paper, regenerated",
                 "", "Each cell: ours (paper) ×ours/paper. Settings: docs/paper-reproduction.md.",
                 "", f"Computed with {COUPLING_NOTES[coupling]}."]
+    duration_note(output, timing, markdown)
     all_results, timings = [], {}
     for form in forms:
         cells = []
@@ -351,6 +350,7 @@ def run_tuners(output: Output, forms, timing=None) -> int:
                 f"graph (seed {search.SEARCH_SEED}); each tuner's best is re-run on the random "
                 f"graphs of seeds {search.CHECK_SEEDS}. Diverged runs count as unstable points. "
                 f"Computed with {COUPLING_NOTES[(timing or {}).get('coupling', 'sampled')]}."]
+    duration_note(output, timing, markdown)
     coupling = (timing or {}).get("coupling", "sampled")
     data = {"settings": settings(timing), "coupling": coupling,
             "grid": search.TUNER_GRID, "seed": search.SEARCH_SEED,
@@ -449,7 +449,7 @@ def run_defects(output: Output) -> int:
     for line in defects.defect_evidence():
         print(f"- {line}")
         markdown.append(f"- {line}")
-    (output.directory / "defects.md").write_text("\n".join(markdown) + "\n")
+    write_file(output.directory / "defects.md", "\n".join(markdown) + "\n")
     output.note(f"wrote {output.directory / 'defects.md'}")
     return 0
 

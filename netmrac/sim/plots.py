@@ -5,7 +5,8 @@ their network errors. Every agent has its own colour from a qualitative palette
 (:func:`agent_palette`: tab10, then tab20's light hues, then tab20b/tab20c) and the line style
 of its layer q (hops from the leader), the same style in every figure. The legend sits outside
 the axes, so it covers no data at m = 13 and beyond; above :data:`LEGEND_AGENTS` agents it
-lists the layers. θ*_i (Eq. 23) is a dotted line in the agent's colour on each gain's plot.
+lists the layers. θ*_i (Eq. 23) is a dotted line in the agent's colour on each gain's plot;
+beyond :data:`GAINS_AS_ERRORS` agents the gains plot shows θ_i − θ*_i around a zero line instead.
 Titles name the run and, when the trajectory is a cut of it (``--from``/``--to``, or a run that
 ended early), its time window. Signal values are in the plant's arbitrary units (a.u.); gains
 are ratios of them (dimensionless).
@@ -22,6 +23,8 @@ from typing import Iterable, Sequence
 
 import numpy as np
 
+from netmrac.base.errors import one_line
+from netmrac.base.files import make_dir, output_name, write_with
 from netmrac.sim.norms import trajectory_norms
 
 KINDS = ("outputs", "errors", "inputs", "gains", "norms")
@@ -42,6 +45,7 @@ STAR_STYLE = {"lw": 1.7, "dash_capstyle": "round"}     # theta*: lines of round 
 STAR_DOT = 2.4                  # dot spacing (x line width); coinciding theta*: dots take turns
 STAR_REACH = 0.75               # a gain axis widens by up to this x its range to take in theta*
 STAR_LISTED = 13                # theta* beyond the axis: values listed up to this many agents
+GAINS_AS_ERRORS = 5             # more agents: the gains plot shows theta_i - theta*_i
 
 
 def agent_palette(n: int) -> list[tuple[float, float, float]]:
@@ -79,23 +83,28 @@ def agent_styles(layers: np.ndarray) -> list[dict]:
 
 
 def gain_names(p: int) -> list[str]:
-    """Mathtext names of theta = [theta_r, theta_z (n-1), theta_w (n-1), theta_y (, bias)]."""
-    nf = (p - 2) // 2
-    idx = (lambda k: f"{k + 1}") if nf > 1 else (lambda k: "")   # noqa: E731
-    names = ["r"] + [f"z{idx(k)}" for k in range(nf)] + [f"w{idx(k)}" for k in range(nf)] + ["y"]
-    names += ["b"] * (p - len(names))
-    return [rf"$\theta_{{{n},i}}$" for n in names]
+    """Mathtext names of theta = [theta_r, theta_z (n-1), theta_w (n-1), theta_y (, bias)]
+    (:func:`netmrac.model.signals.gain_symbols`: the names of the tables and the bag)."""
+    from netmrac.model.signals import gain_symbols
+
+    return gain_symbols(p)
 
 
 def selected_kinds(which: str | Iterable[str] | None) -> list[str]:
-    """The kinds ``which`` names, in :data:`KINDS` order; raise ValueError on an unknown one."""
+    """The kinds ``which`` names, in :data:`KINDS` order; one ConfigError line for anything
+    else (an unknown name, a number)."""
+    from netmrac.base.errors import ConfigError, quote
+
     if which is None:
         return list(KINDS)
-    wanted = {which} if isinstance(which, str) else set(which)
-    unknown = sorted(wanted - set(KINDS))
+    try:
+        wanted = {which} if isinstance(which, str) else set(which)
+    except TypeError:
+        wanted = {which}
+    unknown = [k for k in wanted if not isinstance(k, str) or k not in KINDS]
     if unknown:
-        raise ValueError(f"unknown figure {', '.join(map(repr, unknown))} "
-                         f"(allowed: {', '.join(KINDS)})")
+        raise ConfigError("plot", "which", f"names the unknown figure "
+                          f"{', '.join(sorted(quote(k) for k in unknown))}", ", ".join(KINDS))
     return [kind for kind in KINDS if kind in wanted]
 
 
@@ -110,11 +119,17 @@ def window_text(traj) -> str:
     return f"t = {t0:.4g}–{t1:.4g} s" if t0 > 1e-9 or cut_end else ""
 
 
+def plain_text(text) -> str:
+    """User text (a name, a label, a bag's run info) as matplotlib shows it literally: on one
+    line (:func:`netmrac.base.errors.one_line`), ``$`` not starting mathtext."""
+    return one_line(text).replace("$", r"\$")
+
+
 def describe_run(traj) -> str:
     """Title text of a run: scenario, graph, m, mode and, for a cut, the time window."""
     meta = traj.meta
-    what = f"{meta.get('scenario', '')} on {meta.get('graph', '')} (m = {traj.m}" + (
-        f", {meta['mode']})" if meta.get("mode") else ")")
+    what = f"{plain_text(meta.get('scenario', ''))} on {plain_text(meta.get('graph', ''))} " \
+        f"(m = {traj.m}" + (f", {plain_text(meta['mode'])})" if meta.get("mode") else ")")
     span = window_text(traj)
     return f"{what}, {span}" if span else what
 
@@ -176,8 +191,9 @@ def plot_trajectory(traj, out_dir: str | Path, prefix: str = "", *,
         One PNG per kind of :data:`KINDS`, in that order.
     """
     out = Path(out_dir)
-    return [_save(fig, out / f"{prefix}{kind}.png") for kind, fig in
-            trajectory_figures(traj, theta_star=theta_star, pyplot=False).items()]
+    paths = [output_name(out, f"{prefix}{kind}.png", "prefix") for kind in KINDS]
+    return [_save(fig, path) for path, fig in
+            zip(paths, trajectory_figures(traj, theta_star=theta_star, pyplot=False).values())]
 
 
 def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool = True):
@@ -212,7 +228,10 @@ def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool 
     from matplotlib.lines import Line2D
 
     if len(trajectories) != len(labels):
-        raise ValueError(f"{len(trajectories)} trajectories but {len(labels)} labels")
+        from netmrac.base.errors import ConfigError
+
+        raise ConfigError("plot_overlay", "labels", f"{len(trajectories)} trajectories but "
+                          f"{len(labels)} labels", "one label per trajectory")
     fig = _new_figure(HEIGHTS[OVERLAY], pyplot)
     ax = _axes_column(fig, 2)
     colours = agent_palette(len(trajectories))
@@ -225,13 +244,14 @@ def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool 
         norms = trajectory_norms(traj)
         span = f", {window_text(traj)}" if len(spans) > 1 and window_text(traj) else ""
         handles.append(Line2D([], [], **{**style, "lw": 1.8}))
-        names.append(f"{label}\n{traj.meta.get('graph', '')}, m = {traj.m}{span}\n"
+        names.append(f"{plain_text(label)}\n{plain_text(traj.meta.get('graph', ''))}, "
+                     f"m = {traj.m}{span}\n"
                      f"L2: e {norms['network']['l2']:.4g}, "
                      f"y−y$_\\ell$ {norms['tracking']['network']['l2']:.4g}")
     for a in ax:
         a.set_yscale("log")
     (span,) = spans if len(spans) == 1 else ("",)
-    scenarios = {str(traj.meta.get("scenario", "")) for traj in trajectories}
+    scenarios = {plain_text(traj.meta.get("scenario", "")) for traj in trajectories}
     title = f"Network errors of {len(trajectories)} runs" + (
         f" of {scenarios.pop()}" if len(scenarios) == 1 and "" not in scenarios else "")
     _label(ax, [r"network $\|e(t)\|$ [a.u.]",
@@ -244,13 +264,17 @@ def plot_overlay(trajectories: Sequence, labels: Sequence[str], *, pyplot: bool 
 def write_overlay(trajectories: Sequence, labels: Sequence[str], out_dir: str | Path,
                   name: str = OVERLAY) -> Path:
     """Write :func:`plot_overlay` to ``<out_dir>/<name>.png`` (no display, pyplot untouched)."""
-    return _save(plot_overlay(trajectories, labels, pyplot=False), Path(out_dir) / f"{name}.png")
+    path = output_name(out_dir, f"{name}.png", "name")
+    return _save(plot_overlay(trajectories, labels, pyplot=False), path)
 
 
 def _save(fig, path: Path) -> Path:
-    """Write ``fig`` as a PNG (its folder created if missing); the legend stays in the file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=DPI, **({} if _outside_legend() else {"bbox_inches": "tight"}))
+    """Write ``fig`` as a PNG (its folder created if missing); the legend stays in the file.
+    Written by :func:`netmrac.base.files.write_with`: a link planted at ``path`` is replaced,
+    never written through."""
+    make_dir(path.parent, user_named=True)
+    options = {} if _outside_legend() else {"bbox_inches": "tight"}
+    write_with(path, lambda fh: fig.savefig(fh, format="png", dpi=DPI, **options))
     return path
 
 
@@ -307,6 +331,8 @@ def _inputs(fig, traj, styles: list[dict], what: str):
 
 
 def _gains(fig, traj, styles: list[dict], what: str, theta_star: np.ndarray):
+    if traj.m > GAINS_AS_ERRORS and np.isfinite(theta_star).all():
+        return _gain_errors(fig, traj, styles, what, theta_star)
     from matplotlib.lines import Line2D
 
     p = traj.theta.shape[2]
@@ -321,6 +347,26 @@ def _gains(fig, traj, styles: list[dict], what: str, theta_star: np.ndarray):
                         "beyond the axis, listed"]
     _label(ax, [f"{n} [–]" for n in gain_names(p)], f"Adaptive gains $\\theta_i$ — {what}")
     _legend(fig, traj, styles, extra_handles, extra_labels)
+    return fig
+
+
+def _gain_errors(fig, traj, styles: list[dict], what: str, theta_star: np.ndarray):
+    """theta_i - theta*_i per component: every agent's target is the zero line, so many
+    agents' theta* do not stack into a band of dotted lines (m > :data:`GAINS_AS_ERRORS`)."""
+    from matplotlib.lines import Line2D
+
+    p = traj.theta.shape[2]
+    ax = _axes_column(fig, p)
+    error = traj.theta - theta_star[None, :, :]
+    for j in range(p):
+        _lines(ax[j], traj, error[:, :, j], styles)
+        ax[j].axhline(0.0, color="black", lw=0.9, zorder=2.5)
+    symbols = gain_names(p)
+    stars = [name.replace(r"\theta", r"\theta^*", 1) for name in symbols]
+    _label(ax, [f"{n} − {s} [–]" for n, s in zip(symbols, stars)],
+           f"Gain errors $\\theta_i - \\theta^*_i$ (Eq. 23; 0 = matched) — {what}")
+    _legend(fig, traj, styles, [Line2D([], [], color="black", lw=0.9)],
+            ["$\\theta_i = \\theta^*_i$"])
     return fig
 
 

@@ -27,8 +27,8 @@ def norms_report(traj) -> dict:
 
 def norms_table(report: dict, *, markdown: bool = False) -> str:
     """Per-agent and network rows of the consensus and tracking norms."""
-    head = ["", "e: l2", "e: linf", "e: l2_sampled", "y-yl: l2", "y-yl: linf",
-            "y-yl: l2_sampled"]
+    head = ["", "e: l2", "e: linf", "e: l2_sampled", "y-y_l: l2", "y-y_l: linf",
+            "y-y_l: l2_sampled"]
     rows = []
     track = report["tracking"]
     for key in list(report["agents"]) + ["network"]:
@@ -41,7 +41,14 @@ def norms_table(report: dict, *, markdown: bool = False) -> str:
 
 
 def format_rows(head: list[str], rows: list[list[str]], *, markdown: bool = False) -> str:
-    """A plain aligned table, or a Markdown one."""
+    """A plain aligned table, or a Markdown one. A cell is one line of printable text (a bag's
+    label may come from any file name): escaped by ``one_line``, and ``|`` as ``\\|`` in
+    Markdown, so no cell can end a row or add a column."""
+    from netmrac.base.errors import one_line
+
+    cell = (lambda x: one_line(x).replace("|", "\\|")) if markdown else one_line  # noqa: E731
+    head = [cell(x) for x in head]
+    rows = [[cell(x) for x in r] for r in rows]
     if markdown:
         lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
         lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -53,8 +60,10 @@ def format_rows(head: list[str], rows: list[list[str]], *, markdown: bool = Fals
 
 
 def describe(meta: dict) -> str:
-    """One line saying what ran."""
-    return (f"{meta.get('scenario')} on {meta.get('graph')} (m = {meta.get('m')}), "
-            f"{meta.get('mode')}, tuner {meta.get('tuner')}, error {meta.get('error_form')}, "
-            f"dt = {meta.get('dt')}, delta = {meta.get('delta')}, "
-            f"{meta.get('coupling', 'sampled')} coupling, T = {meta.get('duration')} s")
+    """One line saying what ran (a bag's run info is escaped to one line of printable text)."""
+    from netmrac.base.errors import one_line
+
+    return one_line(f"{meta.get('scenario')} on {meta.get('graph')} (m = {meta.get('m')}), "
+                    f"{meta.get('mode')}, tuner {meta.get('tuner')}, error "
+                    f"{meta.get('error_form')}, dt = {meta.get('dt')}, delta = {meta.get('delta')}, "
+                    f"{meta.get('coupling', 'sampled')} coupling, T = {meta.get('duration')} s")

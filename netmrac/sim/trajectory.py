@@ -77,6 +77,12 @@ class Trajectory:
         return self.y - self.y_leader[:, None]
 
     @property
+    def run_dir(self) -> Path | None:
+        """The run folder of a run from :func:`netmrac.launch` (``meta["run_dir"]``), else None."""
+        where = self.meta.get("run_dir")
+        return Path(where) if where else None
+
+    @property
     def m(self) -> int:
         """Number of agents (columns)."""
         return len(self.agent_ids)
@@ -104,7 +110,14 @@ class Trajectory:
         -------
         Trajectory
             A new trajectory; ``meta`` is copied, ``extra`` signals are cut too.
+
+        Raises
+        ------
+        ConfigError
+            A bound that is not a finite number, t1 before t0, or a window that holds no
+            sample (its norms would read as perfect tracking).
         """
+        _check_window(self.t, t0, t1)
         keep = np.ones(self.t.shape, bool)
         if t0 is not None:
             keep &= self.t >= t0 - 1e-12
@@ -136,6 +149,100 @@ class Trajectory:
         """
         return norms_report(self)
 
+    def step_info(self, *, settling_threshold: float = 0.02,
+                  rise_limits: tuple[float, float] = (0.1, 0.9)) -> dict[str, Any]:
+        """Step-response characteristics of each y_i against the leader, python-control style.
+
+        The definitions of ``control.step_info`` applied to the samples of y_i, with the
+        steady-state value the leader's final output y_l(T) (what y_i is to reach), and of
+        y_l itself against its own final value. Meaningful for a step reference; time counts
+        from the step (``reference.start``).
+
+        Parameters
+        ----------
+        settling_threshold : float
+            Relative error band of the settling time (python-control's
+            ``SettlingTimeThreshold``, default 2 %).
+        rise_limits : (float, float)
+            Fractions of the final value between which the rise time is measured
+            (``RiseTimeLimits``, default 10 % to 90 %).
+
+        Returns
+        -------
+        dict
+            ``{"<agent id>": {...}, ..., "leader": {...}}``, each with python-control's keys
+            ``RiseTime``, ``SettlingTime``, ``SettlingMin``, ``SettlingMax``, ``Overshoot``
+            and ``Undershoot`` (in %), ``Peak``, ``PeakTime``, ``SteadyStateValue``; NaN where
+            a level is never reached (``SettlingTime`` NaN: not settled by T).
+
+        See Also
+        --------
+        netmrac.sim.metrics.step_metrics : the definitions, for any (t, y).
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> info = nm.simulate(nm.load_scenario("paper_m1")).step_info()
+        >>> round(info["leader"]["Overshoot"], 1), round(info["leader"]["PeakTime"], 3)
+        (25.0, 0.693)
+        """
+        from netmrac.sim.metrics import trajectory_step_info
+
+        return trajectory_step_info(self, settling_threshold=settling_threshold,
+                                    rise_limits=rise_limits)
+
+    def to_pandas(self):
+        """The samples as a pandas DataFrame: one row per t_k, one column per signal.
+
+        Columns ``t``, ``r``, ``y_l``, then per agent i ``y[i]``, ``e[i]``, ``u[i]``,
+        ``theta_r[i]``, ``theta_z[i]``, ... (``xi_r[i]``, ... for a high-order tuner): the
+        signal names of the tables, plots and bags (:mod:`netmrac.model.signals`).
+        ``DataFrame.attrs`` holds the run description (``meta``).
+
+        Returns
+        -------
+        pandas.DataFrame
+
+        Raises
+        ------
+        ImportError
+            pandas is not installed (it is optional: ``pip install pandas``).
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> df = nm.simulate(nm.load_scenario("paper_m1", duration=1.0)).to_pandas()  # doctest: +SKIP
+        >>> list(df.columns[:6])                                                     # doctest: +SKIP
+        ['t', 'r', 'y_l', 'y[1]', 'e[1]', 'u[1]']
+        """
+        from netmrac.sim.frames import to_pandas
+
+        return to_pandas(self)
+
+    def to_csv(self, path: str | Path | None = None) -> str | Path:
+        """The columns of :meth:`to_pandas` as CSV (needs no pandas).
+
+        Parameters
+        ----------
+        path : str or Path, optional
+            File to write (replaced whole, never through a link); None returns the text.
+
+        Returns
+        -------
+        str or Path
+            The CSV text, or ``path``.
+
+        Examples
+        --------
+        >>> import netmrac as nm
+        >>> text = nm.simulate(nm.load_scenario("paper_m1", duration=0.01)).to_csv()
+        >>> text.splitlines()[0]
+        't,r,y_l,y[1],e[1],u[1],theta_r[1],theta_z[1],theta_w[1],theta_y[1]'
+        """
+        from netmrac.sim.frames import to_csv
+
+        return to_csv(self, path)
+
     def plot(self, which: str | Iterable[str] | None = None, *,
              theta_star: np.ndarray | None = None) -> dict[str, Figure]:
         """Matplotlib figures of the run; nothing is written, no backend is chosen.
@@ -164,7 +271,8 @@ class Trajectory:
         """
         from netmrac.sim.plots import trajectory_figures
 
-        star = self.theta_star if theta_star is None else theta_star
+        star = self.theta_star if theta_star is None else _check_theta_star(self, theta_star)
+        _check_plottable(self)
         return trajectory_figures(self, which, theta_star=star)
 
     def save_plots(self, directory: str | Path, prefix: str = "", *,
@@ -196,7 +304,8 @@ class Trajectory:
         """
         from netmrac.sim.plots import plot_trajectory
 
-        star = self.theta_star if theta_star is None else theta_star
+        star = self.theta_star if theta_star is None else _check_theta_star(self, theta_star)
+        _check_plottable(self)
         return plot_trajectory(self, directory, prefix, theta_star=star)
 
 
@@ -205,3 +314,60 @@ def _cut(value, keep):
     if isinstance(value, dict):
         return {k: _cut(v, keep) for k, v in value.items()}
     return value[keep]
+
+
+# -- the API's edge: one ConfigError line for an argument that cannot mean anything -----------
+
+def _check_window(t: np.ndarray, t0, t1) -> None:
+    """Bounds of :meth:`Trajectory.window`: None or finite numbers, t0 <= t1, some sample."""
+    from numbers import Real
+
+    from netmrac.base.errors import ConfigError, quote
+
+    where, allowed = "Trajectory.window", "a finite time in s, or None (an open end)"
+    for name, value in (("t0", t0), ("t1", t1)):
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, Real):
+            raise ConfigError(where, name, f"is {quote(value)}", allowed)
+        if not np.isfinite(float(value)):
+            raise ConfigError(where, name, f"is {float(value)}", allowed)
+    if t0 is not None and t1 is not None and t1 < t0:
+        raise ConfigError(where, "t1", f"is {float(t1):g} s, before t0 = {float(t0):g} s",
+                          "t1 >= t0")
+    lo = -np.inf if t0 is None else float(t0) - 1e-12
+    hi = np.inf if t1 is None else float(t1) + 1e-12
+    if len(t) and not ((t >= lo) & (t <= hi)).any():
+        raise ConfigError(where, "", f"[{_bound(t0, '-inf')}, {_bound(t1, 'inf')}] s holds no "
+                          f"sample: the run covers {t[0]:.6g}..{t[-1]:.6g} s",
+                          "a window that overlaps the run")
+
+
+def _bound(value, open_end: str) -> str:
+    return open_end if value is None else f"{float(value):g}"
+
+
+def _check_plottable(traj: Trajectory) -> None:
+    from netmrac.base.errors import ConfigError
+
+    if not len(traj.t):
+        raise ConfigError("Trajectory.plot", "", "the trajectory holds no sample",
+                          "a trajectory with at least one sample (a window inside the run)")
+
+
+def _check_theta_star(traj: Trajectory, theta_star) -> np.ndarray:
+    """``theta_star`` as an (m, p) float array (NaN: not drawn), or one ConfigError line."""
+    from netmrac.base.errors import ConfigError, quote
+
+    shape = traj.theta.shape[1:]
+    allowed = f"numbers of shape (m, p) = {tuple(int(n) for n in shape)}; NaN is not drawn"
+    try:
+        star = np.array(theta_star, dtype=float)
+    except (TypeError, ValueError):
+        raise ConfigError("Trajectory.plot", "theta_star", f"is {quote(theta_star)}",
+                          allowed) from None
+    if star.shape != shape:
+        raise ConfigError("Trajectory.plot", "theta_star", f"has shape {star.shape}", allowed)
+    if np.isinf(star).any():
+        raise ConfigError("Trajectory.plot", "theta_star", "holds inf", allowed)
+    return star

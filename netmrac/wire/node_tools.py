@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass
 from typing import Callable, Iterable, Mapping
 
-from netmrac.base.errors import ConfigError, NetmracError, quote
+from netmrac.base.errors import ConfigError, NetmracError, NodeFailure, quote
 from netmrac.base.files import read_input_text
 from netmrac.base.yamlfile import parse_yaml
 from netmrac.graph.graph import MAX_AGENTS
@@ -224,8 +224,11 @@ def steady_timer(node, period_s: float, callback: Callable[[], None]):
     start-up, realtime ticks) never follows /clock, whatever ``use_sim_time`` says."""
     from rclpy.clock import Clock, ClockType
 
-    return node.create_timer(period_s, callback,
-                             clock=Clock(clock_type=ClockType.STEADY_TIME))
+    from netmrac.wire.waitloop import entities_changed
+
+    timer = node.create_timer(period_s, callback, clock=Clock(clock_type=ClockType.STEADY_TIME))
+    entities_changed()
+    return timer
 
 
 def say(node, text: str, *, level: str = "info") -> None:
@@ -264,19 +267,28 @@ class InputGuard:
         self.values_at = self.size - TAIL - 8 * n_values
         self.middle = bytes(template[12:self.values_at])
         self.tail = bytes(template[-TAIL:])
-        self.values = struct.Struct(f"<{n_values}d")
+        # the whole sample in one unpack: encapsulation, stamp, the fixed middle (frame_id,
+        # names, the position count), the values, the closing empty arrays
+        self.layout = struct.Struct(f"<4siI{self.values_at - 12}s{n_values}d{TAIL}s")
+        self.n_values = n_values
         self.unnamed_since: float | None = None
 
     def check(self, data) -> tuple[float, ...]:
         """The values of ``data``; NodeFailure unless it is a well-formed sample of the sender."""
-        if len(data) == self.size and data[:4] == self.head and \
-                data[12:self.values_at] == self.middle and data[-TAIL:] == self.tail:
-            sec, nsec = _STAMP.unpack_from(data, 4)
-            values = self.values.unpack_from(data, self.values_at)
-            if sec >= 0 and nsec < 1_000_000_000 and all(map(math.isfinite, values)):
-                return values
-            self.reject(f"a stamp of {sec} s {nsec} ns" if sec < 0 or nsec >= 1_000_000_000
-                        else f"non-finite values {values}")
+        return self.sample(data)[1]
+
+    def sample(self, data) -> tuple[int, tuple[float, ...]]:
+        """(header.stamp in ns, values) of ``data``; NodeFailure unless it is a well-formed
+        sample of the sender."""
+        if len(data) == self.size:
+            fields = self.layout.unpack(data)
+            head, sec, nsec, middle = fields[:4]
+            values = fields[4:-1]
+            if head == self.head and middle == self.middle and fields[-1] == self.tail:
+                if sec >= 0 and nsec < 1_000_000_000 and all(map(math.isfinite, values)):
+                    return sec * 1_000_000_000 + nsec, values
+                self.reject(f"a stamp of {sec} s {nsec} ns" if sec < 0 or nsec >= 1_000_000_000
+                            else f"non-finite values {values}")
         self.reject(_sample_problem(bytes(data), self.sender))
 
     def reject(self, problem: str):
@@ -290,10 +302,19 @@ class InputGuard:
 
         A node of another name is an intruder; so is a second publisher under the sender's
         name (a node that forges it): a run has one node of each name, with one publisher
-        per topic, so two of them cannot both be genuine.
+        per topic, so two of them cannot both be genuine -- unless all but one belong to a
+        process that is gone (:func:`stale_publisher`): a sender killed and started again
+        by the launcher stays in DDS discovery until its lease runs out (about 20 s), and
+        that dead participant is no forger.
         """
         foreign, unnamed, named = [], False, 0
-        for info in node.get_publishers_info_by_topic(self.topic):
+        infos = list(node.get_publishers_info_by_topic(self.topic))
+        own = [i for i in infos if i.node_namespace.rstrip("/") + "/" + i.node_name
+               == "/" + self.sender]
+        if len(own) > 1:                   # a restarted sender's previous life is not a forger
+            stale = {id(i) for i in own if stale_publisher(node, i)}
+            infos = [i for i in infos if id(i) not in stale]
+        for info in infos:
             if info.node_name in UNKNOWN_NAMES or info.node_namespace in UNKNOWN_NAMES:
                 unnamed = True
                 continue
@@ -316,6 +337,75 @@ class InputGuard:
             raise NodeFailure(f"{self.node_name}: {self.topic}: published by "
                               f"{', '.join(sorted(foreign))}; only /{self.sender} may publish "
                               "it, the run cannot trust this input (docs/security.md)")
+
+
+FASTDDS_VENDOR = (1, 15)
+"""The RTPS vendor id of eProsima Fast DDS, the first two bytes of its GUIDs (and of rmw's
+endpoint GIDs)."""
+
+
+def _guid_process(gid) -> tuple[tuple[int, int], int] | None:
+    """(host id, low 16 bits of the process id) of a Fast DDS endpoint GID, or None.
+
+    Fast DDS makes a participant's GUID prefix as vendor id (2 bytes), host id (2), process
+    id (2, little-endian: the pid's low 16 bits), a random number (2), participant id (4).
+    """
+    raw = list(gid or ())
+    if len(raw) < 12 or tuple(raw[:2]) != FASTDDS_VENDOR:
+        return None
+    return (raw[2], raw[3]), raw[4] | raw[5] << 8
+
+
+def _own_host(node) -> tuple[int, int] | None:
+    """The host id in this process's own participant GUID (from its /rosout publisher)."""
+    host = getattr(node, "_netmrac_host_id", ...)
+    if host is ...:
+        host = None
+        for info in node.get_publishers_info_by_topic("/rosout"):
+            if info.node_name == node.get_name() and \
+                    info.node_namespace == node.get_namespace():
+                found = _guid_process(getattr(info, "endpoint_gid", None))
+                host = found[0] if found else None
+                break
+        if host is not None:
+            try:
+                node._netmrac_host_id = host
+            except AttributeError:          # a node that takes no attributes: look again
+                pass
+    return host
+
+
+def _live_pids_low16() -> set[int]:
+    """The low 16 bits of every live (not zombie) process id on this machine."""
+    live = set()
+    for name in os.listdir("/proc"):
+        if not name.isdigit():
+            continue
+        try:
+            with open(f"/proc/{name}/stat", "rb") as fh:
+                state = fh.read(512).rsplit(b")", 1)[1].split()[0]
+        except (OSError, IndexError):
+            continue                        # gone meanwhile
+        if state not in (b"Z", b"X"):
+            live.add(int(name) & 0xFFFF)
+    return live
+
+
+def stale_publisher(node, info) -> bool:
+    """Whether the publisher ``info`` belongs to a participant whose process is gone.
+
+    Only provable on this machine: the endpoint GID's host id must be this process's own
+    and no live process may have the pid it names (its low 16 bits, so a live process that
+    happens to share them keeps the publisher counted: a false alarm at worst, never a
+    forger let through). A publisher on another host is never taken for stale.
+    """
+    found = _guid_process(getattr(info, "endpoint_gid", None))
+    if found is None:
+        return False
+    host = _own_host(node)
+    if host is None or found[0] != host:
+        return False
+    return found[1] not in _live_pids_low16()
 
 
 def _sample_problem(data: bytes, sender: str) -> str:
@@ -345,12 +435,6 @@ def missing_matches(publishers, subscriptions) -> list[str]:
            for p, n in publishers if p.get_subscription_count() < n]
     return out + [f"{s.topic_name} (no publisher)" for s in subscriptions
                   if s.get_publisher_count() < 1]
-
-
-class NodeFailure(NetmracError):
-    """A node ends the run: timeout, divergence, bad parameters. Exit code 3."""
-
-    exit_code = 3
 
 
 MAX_PARAM_LIST = 4 * MAX_AGENTS + 16
@@ -472,6 +556,20 @@ def hang_if_requested(names, variable: str = HANG_VARIABLE) -> None:
                 time.sleep(3600)
 
 
+EXECUTOR_VARIABLE = "NETMRAC_EXECUTOR"
+EXECUTORS = ("waitset", "single", "events")
+"""What serves a process's nodes: netmrac's wait-set loop (netmrac.wire.waitloop, the
+default), rclpy's SingleThreadedExecutor or its EventsExecutor (docs/decisions.md)."""
+
+
+def executor_kind() -> str:
+    """:data:`EXECUTOR_VARIABLE` checked: one of :data:`EXECUTORS` (unset or empty: waitset)."""
+    text = os.environ.get(EXECUTOR_VARIABLE, "") or "waitset"
+    if text not in EXECUTORS:
+        raise ConfigError(EXECUTOR_VARIABLE, "", f"is {quote(text)}", " | ".join(EXECUTORS))
+    return text
+
+
 def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac",
               names=()) -> None:
     """rclpy.init, build nodes, spin them single-threaded until all are finished, shut down.
@@ -491,10 +589,16 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         RCLError = RuntimeError
     code = 0
     nodes: list = []
+    from netmrac.base.errors import one_line, safe_console
+    from netmrac.wire.environment import check_ros_environment
+
+    safe_console()
     try:
         check_ros_args(args)
+        executor_kind()
+        check_ros_environment()
     except NetmracError as exc:
-        print(f"error: {exc}", file=sys.stderr, flush=True)
+        print(f"error: {one_line(exc)}", file=sys.stderr, flush=True)
         sys.exit(exc.exit_code)
     rclpy.init(args=_quiet_console_logs(args))
     try:
@@ -505,8 +609,13 @@ def run_nodes(make_nodes: Callable[[], list], args=None, *, name: str = "netmrac
         say(nodes[0], f"{CREATED_LINE} {', '.join(n.get_name() for n in nodes)}")
         finished = lambda: all(n.finished for n in nodes)  # noqa: E731
         _SPINNING["now"] = True       # a stop signal now ends the loop at a safe point
-        if os.environ.get("NETMRAC_EXECUTOR") == "single":
-            executor = SingleThreadedExecutor()
+        kind = executor_kind()
+        if kind != "waitset":
+            if kind == "single":
+                executor = SingleThreadedExecutor()
+            else:
+                from rclpy.experimental import EventsExecutor
+                executor = EventsExecutor()
             for node in nodes:
                 executor.add_node(node)
             spin_until(executor, finished)

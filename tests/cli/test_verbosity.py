@@ -33,8 +33,9 @@ CASES = {
     "analyze": (["{bag}"], "network", False),
     "launch": (["paper_m1", "--duration", "0.05", "--out", "runs"], "network", True),
     "replay": (["{bag}"], "published", True),
+    "info": (["{bag}"], "Topic:", False),
 }
-ROS_COMMANDS = {"launch", "replay", "analyze"}     # analyze reads a launched run's bag
+ROS_COMMANDS = {"launch", "replay", "analyze", "info"}   # analyze, info read a launched run's bag
 
 
 def masked(out: str, err: str, cwd: Path) -> set[str]:
@@ -78,7 +79,7 @@ def bag(tmp_path_factory) -> Path:
 
     root = tmp_path_factory.mktemp("launched")
     result = launch(load_scenario("paper_m1", duration=0.05),
-                    LaunchOptions(out=root / "runs", verbosity=-1))
+                    LaunchOptions(out=root / "runs", echo=False))
     assert result.code == 0, result.failures
     return result.bag
 

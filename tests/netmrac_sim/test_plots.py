@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from netmrac.base.errors import ConfigError
 from netmrac.model.scenario import load_scenario
 from netmrac.sim import plots
 from netmrac.sim.network import simulate
@@ -21,7 +22,7 @@ def test_selected_kinds():
     assert plots.selected_kinds(None) == list(plots.KINDS)
     assert plots.selected_kinds("gains") == ["gains"]
     assert plots.selected_kinds(("norms", "outputs")) == ["outputs", "norms"]
-    with pytest.raises(ValueError, match="'gain'.*allowed: outputs, errors"):
+    with pytest.raises(ConfigError, match="'gain'.*allowed: outputs, errors"):
         plots.selected_kinds(["gain", "outputs"])
 
 
@@ -118,7 +119,23 @@ def _star_artists(ax) -> dict:
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("which", ["star-5", "random-13"])
+def test_many_agents_show_gain_errors_around_zero(traj13):
+    """Beyond GAINS_AS_ERRORS agents the gains plot draws theta_i - theta*_i: one zero line per
+    panel instead of m dotted theta* lines (which at m = 13 formed one band)."""
+    axes = plots.trajectory_figures(traj13, "gains", pyplot=False)["gains"].axes
+    p = traj13.theta.shape[2]
+    assert len(axes) == p and traj13.m > plots.GAINS_AS_ERRORS
+    for j, ax in enumerate(axes):
+        assert _star_artists(ax) == {"lines": {(0.0, "black")}, "listed": set()}   # zero only
+        curves = [line for line in ax.get_lines() if len(line.get_xdata()) == len(traj13.t)]
+        assert len(curves) == traj13.m
+        np.testing.assert_allclose(curves[0].get_ydata(),
+                                   traj13.theta[:, 0, j] - traj13.theta_star[0, j])
+    assert "theta_i - \\theta^*_i" in axes[0].get_title()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("which", ["star-5"])
 def test_theta_star_is_visible_for_every_agent_and_gain(traj, traj13, which):
     import matplotlib.colors as mcolors
 
@@ -182,5 +199,5 @@ def test_overlay_compares_runs(traj, traj13, tmp_path):
     assert top.get_lines()[0].get_color() != top.get_lines()[1].get_color()
     path = plots.write_overlay([traj, traj13], ["star", "random"], tmp_path / "new")
     assert path == tmp_path / "new" / "overlay.png" and path.stat().st_size > 10_000
-    with pytest.raises(ValueError, match="2 trajectories but 1 labels"):
+    with pytest.raises(ConfigError, match="2 trajectories but 1 labels"):
         plots.plot_overlay([traj, traj13], ["star"])

@@ -80,6 +80,9 @@ def test_every_provider_is_a_requirement_of_its_extra() -> None:
     groups |= {extra: requirement_names(reqs)
                for extra, reqs in project["optional-dependencies"].items()}
     for module, (distribution, extra) in PROVIDERS.items():
+        if extra is None:            # optional, in no extra
+            assert not any(distribution.lower() in g for g in groups.values()), module
+            continue
         assert extra in groups, f"{module}: no extra [{extra}] in pyproject.toml"
         assert distribution.lower() in groups[extra], \
             f"{module}: {distribution} is not a requirement of [{extra or 'the plain install'}]"
@@ -149,7 +152,7 @@ def test_a_missing_module_is_one_line_naming_the_install(blocked, kind, target, 
     (line,) = lines
     module, (_, extra) = next((m, PROVIDERS[m]) for m in blocked.split(",")
                               if f"({m} is not installed)" in line)
-    assert line.startswith("error: ") and install_command(extra) in line, line
+    assert line.startswith("error: ") and install_command(extra, PROVIDERS[module][0]) in line, line
     if "launch" in args:
         assert not (tmp_path / "runs").exists(), "the launcher made a run folder first"
 
