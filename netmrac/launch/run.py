@@ -139,6 +139,13 @@ def point_latest(run_dir: Path) -> None:
         print(f"warning: {exc}", file=sys.stderr, flush=True)
 
 
+def _say(opts: LaunchOptions, line: str) -> None:
+    """A status line of the launcher, through the same filter as the nodes' lines (``launch
+    -q``: not shown)."""
+    if opts.echo is True or (callable(opts.echo) and opts.echo(line)):
+        print(line, flush=True)
+
+
 def check_options(opts: LaunchOptions, processes: int = 0) -> None:
     """Reject bad launcher options with one ConfigError line each (before anything is made).
 
@@ -272,9 +279,8 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                             discovery=opts.discovery, transport=opts.transport)
     env.update(opts.extra_env)
     _write_environment(run_dir / "logs" / "environment.json", env)
-    if opts.echo is True:           # -q (a filtered echo): results, warnings, errors only
-        print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
-              f"{scenario.m} agents in {len(groups)} processes)", flush=True)
+    _say(opts, f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
+         f"{scenario.m} agents in {len(groups)} processes)")
     shm_before = snapshot_shm()
     # ready_line: the node is matched and waits for time; alive_line: Node() was created (a
     # Fast DDS start-up deadlock happens before it; a node past it is only waiting for others)
@@ -332,8 +338,8 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
         _report_failure_round(result, scenario, last)
         _report_first_stopped(result, scenario, last)
     removed = cleanup_shm(shm_before)
-    if removed and opts.echo is True:
-        print(f"removed {len(removed)} shared-memory leftovers", flush=True)
+    if removed:
+        _say(opts, f"removed {len(removed)} shared-memory leftovers")
     return result
 
 
