@@ -19,7 +19,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Print the bag's information."""
     from netmrac.analysis.info import bag_info, info_json, render_info
+    from netmrac.cli.main import LOG
 
+    LOG.debug(f"reading {args.bag}")
     info = bag_info(args.bag)
     print(info_json(info) if args.json else render_info(info))
     return 0

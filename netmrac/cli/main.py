@@ -16,7 +16,7 @@ import warnings
 import sys
 from types import ModuleType
 
-from netmrac.base.cli import ArgumentParser
+from netmrac.base.cli import ArgumentParser, add_verbosity_arguments
 from netmrac.base.errors import RunError, run_cli
 
 COMMANDS = {
@@ -33,10 +33,6 @@ COMMANDS = {
 
 DESCRIPTION = ("Distributed model-reference adaptive control of networked systems on ROS 2: "
                "simulate in one process, run as ROS nodes, analyse and replay the bags.")
-
-ROS_PACKAGES = {"rclpy", "rosidl_runtime_py", "sensor_msgs", "std_msgs", "rosgraph_msgs",
-                "builtin_interfaces", "rcl_interfaces"}
-"""Top-level modules of the [ros] extra: a command that misses one says so in one line."""
 
 LOG = logging.getLogger("netmrac.cli")
 """Human messages of the command layer (``wrote <file>``, warnings, ``-v`` details)."""
@@ -87,19 +83,11 @@ def _summary(module: ModuleType) -> str:
     return (module.__doc__ or "").strip().splitlines()[0] if module.__doc__ else ""
 
 
-def _add_verbosity(parser: argparse.ArgumentParser, default) -> None:
-    group = parser.add_mutually_exclusive_group()
-    group.add_argument("-q", "--quiet", dest="verbosity", action="store_const", const=-1,
-                       default=default, help="print only results, warnings and errors")
-    group.add_argument("-v", "--verbose", dest="verbosity", action="store_const", const=1,
-                       default=default, help="also print details of what is done")
-
-
 def _add_command_arguments(parser: argparse.ArgumentParser, module: ModuleType) -> None:
     module.add_arguments(parser)
     try:
         # also after the subcommand (`netmrac simulate X -q`); never over a command's own -q/-v
-        _add_verbosity(parser, argparse.SUPPRESS)
+        add_verbosity_arguments(parser, argparse.SUPPRESS)
     except argparse.ArgumentError:
         pass
 
@@ -125,7 +113,7 @@ def build_parser(script_name: str | None = None, selected: str | None = None) ->
     parser = ArgumentParser(prog="netmrac", description=DESCRIPTION,
                             epilog="`netmrac COMMAND --help` shows a command's options.")
     parser.add_argument("--version", action="version", version=f"netmrac {version()}")
-    _add_verbosity(parser, 0)
+    add_verbosity_arguments(parser, 0)
     commands = parser.add_subparsers(dest="command", metavar="COMMAND", title="commands",
                                      parser_class=ArgumentParser)
     commands.required = True
@@ -158,11 +146,13 @@ def _run(argv: list[str], script_name: str | None = None) -> int:
     try:
         return command_module(args.command).run(args)
     except ModuleNotFoundError as exc:
-        if (exc.name or "").split(".")[0] not in ROS_PACKAGES:
+        from netmrac.base.extras import missing_module_message
+
+        message = missing_module_message(exc, COMMANDS[args.command] if script_name
+                                         else f"netmrac {args.command}")
+        if message is None:
             raise
-        raise RunError(f"{COMMANDS[args.command] if script_name else 'netmrac ' + args.command}"
-                       f" needs ROS 2 ({exc.name} is not installed): install the [ros] extra, "
-                       "pip install 'netmrac[ros]'") from None
+        raise RunError(message) from None
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from netmrac.base.errors import ConfigError, RunError, quote
+from netmrac.base.extras import require
 from netmrac.base.files import check_output_dir, create_new_file, make_dir, write_file
 from netmrac.wire import agent_node, run_topics
 from netmrac.model.defaults import DEFAULT_TIMEOUT, DEFAULT_WINDOW
@@ -139,6 +140,13 @@ def point_latest(run_dir: Path) -> None:
         print(f"warning: {exc}", file=sys.stderr, flush=True)
 
 
+def _say(opts: LaunchOptions, line: str) -> None:
+    """A status line of the launcher, through the same filter as the nodes' lines (``launch
+    -q``: not shown)."""
+    if opts.echo is True or (callable(opts.echo) and opts.echo(line)):
+        print(line, flush=True)
+
+
 def check_options(opts: LaunchOptions, processes: int = 0) -> None:
     """Reject bad launcher options with one ConfigError line each (before anything is made).
 
@@ -168,6 +176,7 @@ def check_options(opts: LaunchOptions, processes: int = 0) -> None:
         raise ConfigError("--mode", "", f"is {opts.mode!r}", "sync | realtime")
     check_rt_priority(opts.rt_priority, opts.mode)
     check_output_dir(opts.out, "--out")     # the CLI's check, for the Python API too
+    require("rclpy", "netmrac launch")     # every node process runs this interpreter
 
 
 def safe_folder_name(name: str, limit: int = 64) -> str:
@@ -271,8 +280,8 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                             discovery=opts.discovery, transport=opts.transport)
     env.update(opts.extra_env)
     _write_environment(run_dir / "logs" / "environment.json", env)
-    print(f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
-          f"{scenario.m} agents in {len(groups)} processes)", flush=True)
+    _say(opts, f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
+         f"{scenario.m} agents in {len(groups)} processes)")
     shm_before = snapshot_shm()
     # ready_line: the node is matched and waits for time; alive_line: Node() was created (a
     # Fast DDS start-up deadlock happens before it; a node past it is only waiting for others)
@@ -331,7 +340,7 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
         _report_first_stopped(result, scenario, last)
     removed = cleanup_shm(shm_before)
     if removed:
-        print(f"removed {len(removed)} shared-memory leftovers", flush=True)
+        _say(opts, f"removed {len(removed)} shared-memory leftovers")
     return result
 
 
