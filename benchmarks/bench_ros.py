@@ -23,6 +23,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import re
 import resource
 import tempfile
 import time
@@ -31,7 +32,6 @@ from pathlib import Path
 import numpy as np
 
 from netmrac.analysis.bag_trajectory import read_run
-from netmrac.bag.reader import read_joint_state_columns
 from netmrac.base.cli import ArgumentParser
 from netmrac.base.errors import ConfigError, run_cli
 from netmrac.graph.generators import make_graph
@@ -73,22 +73,29 @@ def children_cpu() -> float:
     return ru.ru_utime + ru.ru_stime
 
 
-def rounds_per_second(bag: Path, rounds: int) -> float:
-    cols = read_joint_state_columns(bag, topics=["/leader/r", "/agent_1/state"])
-    span = (cols["/agent_1/state"].log_time_ns.max() - cols["/leader/r"].log_time_ns.min())
-    return rounds / max(span * 1e-9, 1e-9)
+LEADER_RATE = re.compile(r"leader: (\d+) rounds in ([0-9.]+) s")
+
+
+def rounds_per_second(output: str) -> float:
+    """The leader's rounds per second of wall time from time's start to its last round (its
+    closing line; a sync bag logs simulated time, so the bag cannot tell)."""
+    found = LEADER_RATE.findall(output)
+    if not found:
+        return float("nan")
+    rounds, wall = found[-1]
+    return int(rounds) / max(float(wall), 1e-9)
 
 
 TRANSPORT = {"name": "udp", "executor": ""}   # --transport, --executor of every launch
 
 
-def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool = True,
+def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync",
                rt_priority: int = 0) -> dict:
     """One launch: exit code, wall (launch to printed norms), children CPU and datagrams."""
     cpu0, (in0, out0) = children_cpu(), udp_datagrams()
     t0 = time.perf_counter()
     sink = io.StringIO()
-    with contextlib.redirect_stdout(sink) if quiet else contextlib.nullcontext():
+    with contextlib.redirect_stdout(sink):
         result = launch(with_texts(s), LaunchOptions(mode=mode, out=out, group=group,
                                                      rt_priority=rt_priority,
                                                      transport=TRANSPORT["name"],
@@ -99,7 +106,7 @@ def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync", quiet: bool 
            "dgram_in": in1 - in0, "dgram_out": out1 - out0, "bag": result.bag,
            "rounds": s.timing.rounds}
     if result.code == 0:
-        row["rounds_per_s"] = rounds_per_second(result.bag, s.timing.rounds)
+        row["rounds_per_s"] = rounds_per_second(sink.getvalue())
     return row
 
 

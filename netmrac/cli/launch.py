@@ -26,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from netmrac.launch.domains import max_domain_id
     from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
     from netmrac.graph.graph import MAX_AGENTS
-    from netmrac.wire.node_tools import MAX_RT_PRIORITY
+    from netmrac.node.realtime import MAX_RT_PRIORITY
 
     parser.add_argument("--out", default="runs", metavar="DIR",
                         help="directory for run folders (created; default runs)")
