@@ -223,7 +223,8 @@ def test_replayed_image_installs_and_runs_a_scenario(image_root: Path) -> None:
     done = run("launch", "paper_m1", "--duration", "0.05", "--out", str(out))
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
     assert "bag:" in done.stdout
-    (bag,) = [p.parent for p in out.glob("*/bag/metadata.yaml")]
+    (bag,) = [p.parent for p in out.glob("*/bag/metadata.yaml")
+              if p.parts[-3] != "latest"]       # latest: the link to the same run
     sqlite = convert(bag, rebase.path("/tmp") / "sqlite")      # as `ros2 bag` would store it
     for path in (out, sqlite):
         for p in (path, *path.rglob("*")):
