@@ -39,6 +39,13 @@ SAME_IN_A_GROUP = ("m", "mode", "ctrl", "dt", "delta", "rounds", "window", "time
 TICK_OFFSET_S = 1e-4
 """s after its slot in the round that a real-time tick is due."""
 
+TICK_SPREAD = 0.0
+"""Real time: the fraction of a round over which the m agents' ticks are spread (agent i at
+(i - 1) / m of it). 0: every agent ticks at the round boundary. Measured at m = 13 on 2 cores
+(benchmarks/results/2026-12-21.md), spreading them over the whole round (1.0) missed as many
+deadlines and made the neighbours' data 1.5x older (age p50 12-14 ms against 8 ms at
+Delta = 10 ms): an agent ticking after its neighbours hears their round k-1 later."""
+
 
 class RoundCore(Protocol):
     """What a driver steps: the plants, filters and tuners of its members.
@@ -357,14 +364,12 @@ class RoundDriver:
         """Realtime: count rounds from the leader's wall-clock start ``t0_wall`` (monotonic
         clock). Returns the s until this process's first tick.
 
-        The processes of a run tick at staggered phases: the lead member with id i at
-        t0 + (k + (i - 1) / m) Delta + :data:`TICK_OFFSET_S`, so that the m processes of an
-        m-agent run do not all wake at the same instant on a machine with fewer cores.
+        The lead member with id i ticks at t0 + (k + TICK_SPREAD (i - 1) / m) Delta +
+        :data:`TICK_OFFSET_S` (:data:`TICK_SPREAD`: 0, every agent at the boundary).
         """
         cfg = self.lead.cfg
         self.t0_wall = t0_wall
-        import os; spread = float(os.environ.get("XX_SPREAD", "1"))
-        self.phase_s = spread * (cfg.agent_id - 1) / cfg.m * self.delta + TICK_OFFSET_S
+        self.phase_s = TICK_SPREAD * (cfg.agent_id - 1) / cfg.m * self.delta + TICK_OFFSET_S
         # per member: the source of each age field (AgentNode.outputs_heard order): a remote
         # slot, the leader's block, or the group's own round
         slot = {key: n for n, key in enumerate(self.y_keys)}

@@ -8,7 +8,7 @@ instead -- every coefficient read from the AgentSet (``K``, ``c_0``, ``K_h``, ``
 a literal, zero entries dropped -- and compiles it once. Nothing here derives an equation:
 the arithmetic follows :class:`~netmrac.agent.integrator.RK4Stepper`'s scaled stages term by
 term (the same products, in the same order where numpy's is known), so the two agree to
-rounding; ``tests/netmrac_agent/test_straight_line.py`` holds them to 1e-13 over long random
+rounding; ``tests/agent/test_straight_line.py`` holds them to 1e-13 over long random
 runs for every tuner, error form, normalisation and bias.
 
 The generated functions work on the state as a list of Python floats (``q``, in AgentSet

@@ -126,7 +126,7 @@ SAMPLED_FAMILIES = {
     "tests/bad_inputs/test_bad_inputs.py::test_bad_input_is_one_line_and_exit_2":
         (_bad_input_group, ("every", 5)),
     # CASES' first three cover every topology, every tuner and both error forms
-    "tests/netmrac_launch/test_sync_runs.py::test_sync_run_equals_in_process":
+    "tests/launch/test_sync_runs.py::test_sync_run_equals_in_process":
         (lambda item: (), ("first", 3)),
 }
 

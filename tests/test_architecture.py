@@ -281,3 +281,20 @@ def test_the_module_table_names_every_module_and_where_it_imports_ros():
     assert table == actual, {layer: (table.get(layer), actual.get(layer))
                              for layer in set(table) | set(actual)
                              if table.get(layer) != actual.get(layer)}
+
+
+def test_the_tests_mirror_the_layers():
+    """tests/<layer>/ holds the tests of netmrac.<layer>: one folder per layer that has tests,
+    no folder named after the old design-card prefix, and every test folder is a layer or one
+    of the named cross-cutting suites (tests/README.md)."""
+    cross_cutting = {"bad_inputs", "benchmarks", "cli", "compat", "docker", "multihost",
+                     "packaging", "reliability", "ros_ws", "scripts"}
+    folders = {p.name for p in (ROOT / "tests").iterdir()
+               if p.is_dir() and p.name != "__pycache__" and any(p.glob("test_*.py"))}
+    layers = set(DECLARED)
+    assert not {f for f in folders if f.startswith("netmrac_")}
+    assert folders - layers <= cross_cutting, folders - layers - cross_cutting
+    # every layer with code of its own has its folder (cli: tests/cli; paper: tests/paper)
+    assert layers - folders == set(), layers - folders
+    for name in cross_cutting & folders:
+        assert f"tests/{name}/" in (ROOT / "tests" / "README.md").read_text(), name

@@ -3,7 +3,7 @@
 One text for the in-process simulation (:func:`netmrac.sim.network.simulate`) and the agent
 nodes (``agent_<i>: diverged ...``). The per-tuner notes summarise measurements documented in
 docs/paper-reproduction.md ("Fair tuner comparison") and are checked by
-tests/netmrac_sim/test_divergence_advice.py:
+tests/model/test_divergence_advice.py:
 
 * gradient (Θ): diverges only at adaptation gains far beyond the tuner search's best
   (γ = 100), and then as an RK4 step too coarse for γ|η|²: a smaller ``timing.dt`` runs.

@@ -102,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
     if args.ros and (args.impairments or args.table == "tuners"):
         raise ConfigError("--ros", "", "checks the T3/T2 cells only (the sweeps are hundreds of "
                           "runs; impaired ROS runs are checked by "
-                          "tests/netmrac_launch/test_impaired_sync.py)",
+                          "tests/launch/test_impaired_sync.py)",
                           "--ros with --table t3 | t2 | all")
     try:
         make_dir(out, user_named=True)

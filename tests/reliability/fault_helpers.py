@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "netmrac_launch"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "launch"))
 from runtime_helpers import ROOT, write_case  # noqa: E402
 
 from launcher_output import OutputLines  # noqa: E402

@@ -1,6 +1,6 @@
 """scripts/replay.py publishing a bag to a subscriber in another process (real rclpy, own domain).
 
-The listener (tests/netmrac_analysis/replay_listener.py) subscribes raw and writes what arrived;
+The listener (tests/analysis/replay_listener.py) subscribes raw and writes what arrived;
 every message must arrive on its topic in recorded order with the recorded bytes.
 """
 from __future__ import annotations
@@ -26,7 +26,7 @@ pytestmark = [pytest.mark.ros, pytest.mark.system,
                                 reason="needs rclpy (the [ros] extra)")]
 
 ROOT = Path(__file__).resolve().parents[2]
-LISTENER = ROOT / "tests" / "netmrac_analysis" / "replay_listener.py"
+LISTENER = ROOT / "tests" / "analysis" / "replay_listener.py"
 REPLAY = ROOT / "scripts" / "replay.py"
 
 

@@ -20,7 +20,7 @@ import ast
 import os
 from pathlib import Path
 
-PACKAGE = Path(__file__).resolve().parents[1] / "netmrac"
+PACKAGE = Path(__file__).resolve().parents[2] / "netmrac"
 HELPER = "base/files.py"
 
 ALLOWED = {

@@ -137,7 +137,7 @@ def test_a_second_publisher_forging_the_senders_name_ends_the_run(tmp_path):
 
 def test_a_malformed_sample_under_a_forged_name_is_one_line_no_traceback(tmp_path):
     """Whichever check sees the forger first, its second publisher or its first sample (both
-    unit-tested in tests/netmrac_wire/test_input_guard.py), the run ends in one line."""
+    unit-tested in tests/node/test_input_guard.py), the run ends in one line."""
     code, text, run_dir = _run_with_intruder(tmp_path, "agent_2", "garbage")
     assert code == 1, text[-3000:]
     error = [ln for ln in text.splitlines() if ln.startswith("error: ") and " failed (exit" in ln]

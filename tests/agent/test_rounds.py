@@ -165,8 +165,11 @@ def test_a_silent_input_fails_naming_its_topic_and_the_round(monkeypatch):
         driver.watch(lambda key: topics.get(key, "/netmrac/leader_block"))
 
 
-def test_real_time_ticks_are_staggered_by_agent_and_count_late_rounds(monkeypatch):
+@pytest.mark.parametrize("spread", [0.0, 1.0])
+def test_real_time_ticks_at_the_agents_slot_count_late_rounds(monkeypatch, spread):
     import netmrac.agent.rounds as rounds_module
+
+    monkeypatch.setattr(rounds_module, "TICK_SPREAD", spread)
 
     s = scenario(graph="star_5")
     clock = [100.0]
@@ -177,7 +180,7 @@ def test_real_time_ticks_are_staggered_by_agent_and_count_late_rounds(monkeypatc
     driver = RoundDriver([shell], make_core(configs), start_timeout=60.0)
     delta = s.timing.delta
     wait = driver.start(100.0)            # the leader started just now
-    phase = (3 - 1) / 5 * delta + TICK_OFFSET_S
+    phase = spread * (3 - 1) / 5 * delta + TICK_OFFSET_S
     assert wait == pytest.approx(phase)
     driver.put_block(0, leader_rows(s)[:4])
     clock[0] = 100.0 + phase + 1e-6

@@ -1,5 +1,5 @@
 """What a run folder keeps (summary.json, summary.md), the <out>/latest link and nm.launch's
-checks -- on synthetic bags, without ROS (the ROS run is tests/netmrac_launch/test_api_launch.py)."""
+checks -- on synthetic bags, without ROS (the ROS run is tests/launch/test_api_launch.py)."""
 from __future__ import annotations
 
 import json
