@@ -1,4 +1,4 @@
-"""Shared fixtures: paths of the shipped configuration and a scenario factory."""
+"""Shared fixtures: paths of the shipped configuration, a scenario factory, synthetic bags."""
 from __future__ import annotations
 
 import os
@@ -34,6 +34,32 @@ def scenario_file(tmp_path):
         return path
 
     return make
+
+
+@pytest.fixture(scope="session")
+def synthetic_bag(tmp_path_factory):
+    """Write the bag a launched run would record, from the in-process simulation (no ROS):
+    ``synthetic_bag("default", 0.2, graph="star_3", folder=None)`` -> the bag directory."""
+    from netmrac.analysis.synthetic import write_bag_from_trajectory
+    from netmrac.model.scenario import load_scenario
+    from netmrac.sim.network import simulate
+
+    def make(name: str = "default", duration: float = 0.05, graph: str | None = None,
+             folder: Path | None = None) -> Path:
+        scenario = load_scenario(name, graph=graph, duration=duration)
+        folder = folder or tmp_path_factory.mktemp("synthetic") / "bag"
+        return write_bag_from_trajectory(simulate(scenario), scenario, folder)
+
+    return make
+
+
+@pytest.fixture(scope="session")
+def sqlite_bag(synthetic_bag, tmp_path_factory) -> Path:
+    """A netmrac bag of paper_m1 (0.05 s) rewritten to sqlite3 by rosbags-convert, as
+    ``ros2 bag`` would store it (read through rosbags only)."""
+    from rosbags_convert import convert
+
+    return convert(synthetic_bag("paper_m1", 0.05), tmp_path_factory.mktemp("sqlite") / "sqlite")
 
 
 # ---------------------------------------------------------------------------------------------

@@ -21,11 +21,8 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture(scope="module")
-def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    scenario = load_scenario(ROOT / "netmrac/data/scenarios/default.yaml",
-                             graph=ROOT / "netmrac/data/graphs/star_3.yaml", duration=0.05)
-    return write_bag_from_trajectory(simulate(scenario), scenario,
-                                     tmp_path_factory.mktemp("plan") / "bag")
+def bag(synthetic_bag) -> Path:
+    return synthetic_bag("default", 0.05, graph="star_3")
 
 
 def test_qos_is_the_recorded_profile() -> None:

@@ -103,21 +103,6 @@ def run_blocked(blocked: str, kind: str, target: str, *args: str,
                           cwd=cwd, env=env, capture_output=True, text=True, timeout=120)
 
 
-@pytest.fixture(scope="module")
-def sqlite_bag(tmp_path_factory) -> Path:
-    """A netmrac bag rewritten to sqlite3 by rosbags-convert (read through rosbags only)."""
-    from rosbags_convert import convert
-
-    from netmrac.analysis.synthetic import write_bag_from_trajectory
-    from netmrac.model.scenario import load_scenario
-    from netmrac.sim.network import simulate
-
-    root = tmp_path_factory.mktemp("extras")
-    scenario = load_scenario("paper_m1", duration=0.05)
-    original = write_bag_from_trajectory(simulate(scenario), scenario, root / "original")
-    return convert(original, root / "sqlite")
-
-
 CASES = [
     # (blocked modules, how to run, target, arguments)
     ("rclpy", "-m", "netmrac", ["launch", "paper_m1", "--duration", "0.05"]),

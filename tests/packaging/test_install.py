@@ -128,21 +128,6 @@ def test_the_paper_table_t3_from_the_install(installed: Path, tmp_path: Path) ->
     assert (tmp_path / "paper" / "fig2a_local.png").stat().st_size > 10_000
 
 
-@pytest.fixture(scope="module")
-def sqlite_bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A netmrac bag of paper_m1 (0.05 s) rewritten by rosbags-convert to sqlite3."""
-    from rosbags_convert import convert
-
-    from netmrac.analysis.synthetic import write_bag_from_trajectory
-    from netmrac.model.scenario import load_scenario
-    from netmrac.sim.network import simulate
-
-    root = tmp_path_factory.mktemp("bags")
-    scenario = load_scenario("paper_m1", duration=0.05)
-    original = write_bag_from_trajectory(simulate(scenario), scenario, root / "original")
-    return convert(original, root / "sqlite")
-
-
 def test_a_sqlite3_bag_is_analysed_from_the_install(installed: Path, sqlite_bag: Path,
                                                     tmp_path: Path) -> None:
     done = _run([str(installed / "netmrac"), "analyze", str(sqlite_bag), "--scenario",

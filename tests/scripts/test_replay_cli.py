@@ -31,12 +31,9 @@ REPLAY = ROOT / "scripts" / "replay.py"
 
 
 @pytest.fixture(scope="module")
-def bag(tmp_path_factory: pytest.TempPathFactory) -> Path:
+def bag(synthetic_bag) -> Path:
     """default.yaml on star_3 for 0.2 s as the nodes publish it: 41 rounds x 9 topics."""
-    scenario = load_scenario(ROOT / "netmrac/data/scenarios/default.yaml",
-                             graph=ROOT / "netmrac/data/graphs/star_3.yaml", duration=0.2)
-    return write_bag_from_trajectory(simulate(scenario), scenario,
-                                     tmp_path_factory.mktemp("replay") / "bag")
+    return synthetic_bag("default", 0.2, graph="star_3")
 
 
 def recorded(bag: Path, topics: list[str]) -> dict[str, list[str]]:
