@@ -187,8 +187,16 @@ class RecorderNode(Node):
             raise NodeFailure(f"recorder: {source}: {exc}") from None
         k0 = round_of_stamp(stamp, self.delta_ns)
         if k0 != self.last[source] + 1:
+            why = "a batch was lost or repeated"
+            if self.mode == "realtime" and k0 > self.last[source] + 1:
+                # nothing paces a real-time run: a recorder starved of CPU falls behind until
+                # its queue of data_qos(window) batches overflows
+                why = (f"rounds {self.last[source] + 1}..{k0 - 1} were lost: the recorder fell "
+                       "further behind than its queue holds, the machine cannot take "
+                       f"Delta = {self.delta_ns / 1e6:g} ms with this many processes (try a "
+                       "larger Delta or --group)")
             raise NodeFailure(f"recorder: {source}: rounds {k0}..{k0 + len(rows) - 1} after "
-                              f"round {self.last[source]} (a batch was lost or repeated)")
+                              f"round {self.last[source]} ({why})")
         now = time.time_ns()
         stamps = stamp_of_round(np.arange(k0, k0 + len(rows), dtype=np.int64), self.delta_ns)
         if source == LEADER_BLOCK:

@@ -58,7 +58,8 @@ LOCALHOST_HEARTBEAT_PERIOD_MS = 200
 Loopback loses a datagram only when a receive buffer overflows (rare with
 :data:`RECEIVE_BUFFER_BYTES`), but every heartbeat costs a datagram and an acknowledgement per
 writer-reader pair while samples flow: at 50 ms they were a quarter of the datagrams of an m = 13
-sync round (50.4 -> 36.1 per round with a longer period, docs/performance.md). A loss then
+sync round (50.4 -> 36.1 per round with a longer period,
+benchmarks/results/2026-12-14-to-18-sittings.md). A loss then
 stalls the lockstep for up to this long."""
 
 

@@ -17,7 +17,8 @@ def coupling_qos(window: int, mode: str) -> QoSProfile:
     ``sync``: :func:`data_qos` -- every round is needed, in order. ``realtime``: best effort,
     same depth. A real-time node takes the latest value at each tick, so a lost sample is held
     over (and shows in ``age_<j>``) and a resent one would arrive stale; best effort also
-    removes the heartbeats and acknowledgements from the per-round path (docs/performance.md).
+    removes the heartbeats and acknowledgements from the per-round path
+    (benchmarks/results/2026-12-14-to-18-sittings.md).
     A live tool must subscribe to these topics best effort in real-time runs.
     """
     qos = data_qos(window)
