@@ -97,7 +97,7 @@ def _synthesize(args, tmp: Path, bag: Path) -> dict:
     print(f"scenario: {scenario.name} on {scenario.graph.name}, m = {scenario.m}, "
           f"{scenario.timing.rounds} rounds of {scenario.timing.delta:g} s", flush=True)
     with Stopwatch("simulate in process"):
-        traj = simulate(scenario)
+        traj = simulate(scenario, progress=None)
     with Stopwatch("write synthetic bag"):
         write_bag_from_trajectory(traj, scenario, bag)
     return trajectory_norms(traj)

@@ -15,8 +15,8 @@ add noise), and the per-process / grouped rate ratio at m = 13. With ``--long`` 
 time of an m = 13, T = 50 s, Delta = 1 ms run, launch to printed norms; with ``--realtime`` the
 capacity table (missed share, p50/p99 age of neighbour data) for m = 5 and 13, a process per
 agent and grouped, at Delta = 10, 5, 2 and 1 ms (``--rt-priority N``: the agents under
-SCHED_FIFO, as ``launch --rt-priority``). ``--transport default`` runs the nodes with Fast
-DDS's shared memory beside UDP (netmrac.launch.fastdds).
+SCHED_FIFO, as ``launch --rt-priority``). ``--transport`` is the launcher's (auto: shared memory + UDP for the
+real-time cases, UDP for sync; netmrac.launch.fastdds.run_transport).
 """
 from __future__ import annotations
 
@@ -86,7 +86,7 @@ def rounds_per_second(output: str) -> float:
     return int(rounds) / max(float(wall), 1e-9)
 
 
-TRANSPORT = {"name": "udp", "executor": ""}   # --transport, --executor of every launch
+TRANSPORT = {"name": "auto", "executor": ""}   # --transport, --executor of every launch
 
 
 def one_launch(s, out: Path, *, group: int = 0, mode: str = "sync",
@@ -190,8 +190,10 @@ def floors(ms: list[int], rounds: int) -> None:
               f"{'dgrams out/round':>17s} {'in/round':>9s}", flush=True)
         for m in ms:
             for kind in ("c", "rclpy"):
+                # the floors are sync exchanges: auto is UDP for them, as for sync runs
+                floor_transport = "udp" if TRANSPORT["name"] == "auto" else TRANSPORT["name"]
                 row = bench_rcl_floor.run_case(kind, binary, m, rounds, 0.0, Path(tmp),
-                                              TRANSPORT["name"])
+                                              floor_transport)
                 FLOORS[(kind, m)] = row["cpu_ms"]
                 print(f"{kind + ' exchange floor, m=' + str(m):34s} {'':4s} "
                       f"{row['rounds_per_s']:9.0f} {row['cpu_ms']:7.2f} ms "
@@ -232,9 +234,10 @@ def main() -> int:
                         help="sync cases: 5p, 13p (a process per agent, Delta = 1 ms), 13p5 "
                              "(the same at the default scenario's Delta = 5 ms), 13g "
                              "(--group 13), 100g (--group 10)")
-    parser.add_argument("--transport", choices=("udp", "default"), default="udp",
-                        help="Fast DDS transports of the nodes: udp (netmrac's default) or "
-                             "default (shared memory + UDP)")
+    parser.add_argument("--transport", choices=("auto", "udp", "default"), default="auto",
+                        help="Fast DDS transports of the nodes: auto (the launcher's default: "
+                             "shared memory + UDP in real time, else UDP), udp, or default "
+                             "(shared memory + UDP)")
     parser.add_argument("--executor", choices=("waitset", "single", "events"), default="",
                         help="what serves the nodes (NETMRAC_EXECUTOR): netmrac's wait-set loop "
                              "(default), rclpy's SingleThreadedExecutor or EventsExecutor")

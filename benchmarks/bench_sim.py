@@ -39,7 +39,7 @@ def main() -> int:
         best_wall = best_cpu = float("inf")
         for _ in range(args.repeat):
             w0, c0 = time.perf_counter(), time.process_time()
-            simulate(s)
+            simulate(s, progress=None)   # the timing, not the progress lines
             best_wall = min(best_wall, time.perf_counter() - w0)
             best_cpu = min(best_cpu, time.process_time() - c0)
         print(f"  {coupling:10s} {kind:8s} wall {best_wall:6.2f} s   cpu {best_cpu:6.2f} s   "

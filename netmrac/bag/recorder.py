@@ -189,12 +189,12 @@ class RecorderNode(Node):
         if k0 != self.last[source] + 1:
             why = "a batch was lost or repeated"
             if self.mode == "realtime" and k0 > self.last[source] + 1:
-                # nothing paces a real-time run: a recorder starved of CPU falls behind until
-                # its queue of data_qos(window) batches overflows
-                why = (f"rounds {self.last[source] + 1}..{k0 - 1} were lost: the recorder fell "
-                       "further behind than its queue holds, the machine cannot take "
-                       f"Delta = {self.delta_ns / 1e6:g} ms with this many processes (try a "
-                       "larger Delta or --group)")
+                # nothing paces a real-time run; seen only far beyond capacity (m = 13, a
+                # process per agent, Delta = 1 ms on 2 cores: docs/performance.md)
+                why = (f"rounds {self.last[source] + 1}..{k0 - 1} never arrived: nothing paces "
+                       "a real-time run, and this machine cannot take Delta = "
+                       f"{self.delta_ns / 1e6:g} ms with this many processes (try a larger "
+                       "Delta or --group)")
             raise NodeFailure(f"recorder: {source}: rounds {k0}..{k0 + len(rows) - 1} after "
                               f"round {self.last[source]} ({why})")
         now = time.time_ns()

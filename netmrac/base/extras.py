@@ -40,7 +40,8 @@ PROVIDERS: dict[str, tuple[str, str | None]] = {
     "pytest": ("pytest", "test"),
     "xdist": ("pytest-xdist", "test"),
     "mcap_ros2": ("mcap-ros2-support", "test"),
-    # optional, in no extra: one feature uses it when it is there
+    # optional, in no extra a user installs: one feature uses it when it is there ([test]
+    # installs it to test that feature)
     "pandas": ("pandas", None),     # Trajectory.to_pandas
 }
 """Top-level module -> (the requirement of netmrac that brings it, its extra; "" = the plain

@@ -24,7 +24,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_scenario_arguments(parser)
     add_mode_argument(parser)
     from netmrac.launch.domains import max_domain_id
-    from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
+    from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS, RUN_TRANSPORTS
     from netmrac.graph.graph import MAX_AGENTS
     from netmrac.node.realtime import MAX_RT_PRIORITY
 
@@ -44,6 +44,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--discovery", choices=("localhost", "subnet"), default="localhost",
                         help="DDS discovery range: localhost (default) or subnet (multicast "
                         "on the network)")
+    parser.add_argument("--transport", choices=RUN_TRANSPORTS, default="auto",
+                        help="Fast DDS transports of the nodes: auto (default: shared memory + "
+                             "UDP for a realtime run on this host, else UDP only), udp, or "
+                             "default (shared memory + UDP)")
     parser.add_argument("--rt-priority", type=int, default=0, metavar="N",
                         help=f"realtime: run the agents' ticks at SCHED_FIFO priority N, "
                         f"1..{MAX_RT_PRIORITY} (needs root or CAP_SYS_NICE; default 0: normal "
@@ -65,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     outcome = launch_and_keep(scenario, LaunchOptions(
         mode=args.mode, out=Path(args.out), group=args.group, domain_id=args.domain_id,
         window=args.window, timeout=args.timeout, only=only, discovery=args.discovery,
-        rt_priority=args.rt_priority, echo=True if args.verbosity >= 0 else quiet_echo))
+        rt_priority=args.rt_priority, transport=args.transport,
+        echo=True if args.verbosity >= 0 else quiet_echo))
     result, summary = outcome.result, outcome.summary
     LOG.debug(f"run folder {result.run_dir}, ROS_DOMAIN_ID {result.domain_id}, node logs "
               f"in {result.run_dir / 'logs'}, params files in {result.run_dir / 'params'}")

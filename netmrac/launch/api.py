@@ -44,7 +44,7 @@ def _echo(progress):
 
 def launch(scenario, *, mode: str = "sync", group: int = 0, out="runs", domain_id=None,
            window=None, timeout=None, discovery: str = "localhost", rt_priority: int = 0,
-           progress="auto"):
+           transport: str = "auto", progress="auto"):
     """Run the scenario as a distributed ROS 2 system and return the recorded run.
 
     Exactly what ``netmrac launch`` does (one code path): a leader, the agent processes and a
@@ -72,6 +72,9 @@ def launch(scenario, *, mode: str = "sync", group: int = 0, out="runs", domain_i
         DDS discovery range.
     rt_priority : int
         Realtime: SCHED_FIFO priority of the agents' ticks (0: normal scheduling).
+    transport : {"auto", "udp", "default"}
+        Fast DDS transports of the nodes (``--transport``): ``"auto"`` is shared memory + UDP
+        for a realtime run on this host, UDP only otherwise.
     progress : "auto", callable or None
         ``"auto"``: the nodes' lines on stdout as the command prints them (the leader's
         progress included); a callable ``progress(round, total)`` gets the leader's progress
@@ -113,7 +116,8 @@ def launch(scenario, *, mode: str = "sync", group: int = 0, out="runs", domain_i
     opts = LaunchOptions(mode=mode, out=Path(out), group=group, domain_id=domain_id,
                          window=DEFAULT_WINDOW if window is None else window,
                          timeout=DEFAULT_TIMEOUT if timeout is None else timeout,
-                         discovery=discovery, rt_priority=rt_priority, echo=_echo(progress))
+                         discovery=discovery, rt_priority=rt_priority, transport=transport,
+                         echo=_echo(progress))
     outcome = launch_and_keep(scenario, opts)
     result = outcome.result
     if result.code == 130:

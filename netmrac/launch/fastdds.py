@@ -3,9 +3,9 @@
 Every child of a run loads the same profile through ``FASTRTPS_DEFAULT_PROFILES_FILE``
 (see :mod:`netmrac.launch.environment`). The profile does two things:
 
-* chooses the transports: ``"udp"`` (UDPv4 only, the default: nothing is created in
-  ``/dev/shm``, so a killed node leaves no files behind) or ``"default"`` (Fast DDS's own
-  shared memory + UDPv4);
+* chooses the transports: ``"udp"`` (UDPv4 only: nothing is created in ``/dev/shm``) or
+  ``"default"`` (Fast DDS's own shared memory + UDPv4; the launcher removes what its nodes
+  leave in ``/dev/shm``); a launch picks one with :func:`run_transport`;
 * raises ``maxInitialPeersRange`` of the UDPv4 transport. With
   ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`` rmw_fastrtps adds ``127.0.0.1`` as an initial
   peer *without a port*, and Fast DDS then announces a participant only to the ports of
@@ -27,7 +27,25 @@ TRANSPORTS: tuple[str, ...] = ("udp", "default")
 """Accepted values of ``transport``."""
 
 DEFAULT_TRANSPORT: Transport = "udp"
-"""UDPv4 only: no ``/dev/shm`` files, and as fast as SHM for our small messages (measured)."""
+"""The profile's default: UDPv4 only, no ``/dev/shm`` files."""
+
+RUN_TRANSPORTS: tuple[str, ...] = ("auto",) + TRANSPORTS
+"""Accepted values of a launch's ``transport`` (``LaunchOptions``, ``--transport``)."""
+
+
+def run_transport(choice: str, mode: str, discovery: str, whole_run: bool) -> Transport:
+    """The transports of a run's nodes: ``choice``, or for ``"auto"`` shared memory + UDP
+    (``"default"``) when the run is real time and every node is on this host (localhost
+    discovery, ``whole_run``: no ``--only``), else UDP only.
+
+    Measured at m = 13 with a process per agent (docs/performance.md): in real time shared
+    memory about halved the missed deadlines at Delta = 10 ms; in sync mode it saved no CPU per
+    round. Across hosts or network namespaces shared memory would bypass the links.
+    """
+    if choice != "auto":
+        return choice       # type: ignore[return-value]
+    single_host = discovery == "localhost" and whole_run
+    return "default" if mode == "realtime" and single_host else "udp"
 
 DEFAULT_MAX_PARTICIPANTS = 120
 """Participant ids probed on localhost; 120 is the most Fast DDS's port rules give one domain."""

@@ -26,7 +26,7 @@ from netmrac.wire.timeline import delta_ns, round_of_stamp
 
 from netmrac.launch.domains import max_domain_id, reserve_domain
 from netmrac.launch.environment import MAX_DOMAIN_ID, child_environment
-from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS
+from netmrac.launch.fastdds import DEFAULT_MAX_PARTICIPANTS, RUN_TRANSPORTS, run_transport
 from netmrac.launch.params_files import write_params_files
 from netmrac.launch.supervisor import ChildSpec, Supervisor, cleanup_shm, install_signal_handlers, snapshot_shm
 from netmrac.launch.supervisor import failure_line
@@ -49,7 +49,7 @@ class LaunchOptions:
     ready_timeout: float = READY_TIMEOUT   # s per start attempt of a node (then one retry)
     rt_priority: int = 0    # realtime: SCHED_FIFO priority of the agents' ticks; 0 = normal
     echo: bool = True       # copy the nodes' lines (progress included) to stdout; logs keep them
-    transport: str = "udp"  # Fast DDS transports of the nodes (netmrac.launch.fastdds)
+    transport: str = "auto"  # Fast DDS transports: auto | udp | default (fastdds.run_transport)
 
 
 @dataclass
@@ -175,6 +175,8 @@ def check_options(opts: LaunchOptions, processes: int = 0) -> None:
     if opts.mode not in ("sync", "realtime"):
         raise ConfigError("--mode", "", f"is {opts.mode!r}", "sync | realtime")
     check_rt_priority(opts.rt_priority, opts.mode)
+    if opts.transport not in RUN_TRANSPORTS:
+        raise ConfigError("--transport", "", f"is {opts.transport!r}", " | ".join(RUN_TRANSPORTS))
     check_output_dir(opts.out, "--out")     # the CLI's check, for the Python API too
     require("rclpy", "netmrac launch")     # every node process runs this interpreter
 
@@ -276,12 +278,14 @@ def _launch_in(scenario, opts: LaunchOptions, groups, run_dir: Path, domain) -> 
                                 window=opts.window, timeout=opts.timeout, recorder=recorder,
                                 groups=groups)
     py = sys.executable
+    transport = run_transport(opts.transport, opts.mode, opts.discovery, not opts.only)
     env = child_environment(domain.domain_id, log_dir=run_dir / "logs" / "ros",
-                            discovery=opts.discovery, transport=opts.transport)
+                            discovery=opts.discovery, transport=transport)
     env.update(opts.extra_env)
     _write_environment(run_dir / "logs" / "environment.json", env)
     _say(opts, f"run {run_dir} on ROS_DOMAIN_ID={domain.domain_id} ({opts.mode}, "
-         f"{scenario.m} agents in {len(groups)} processes)")
+         f"{scenario.m} agents in {len(groups)} processes, "
+         f"{'shared memory + UDP' if transport == 'default' else 'UDP'})")
     shm_before = snapshot_shm()
     # ready_line: the node is matched and waits for time; alive_line: Node() was created (a
     # Fast DDS start-up deadlock happens before it; a node past it is only waiting for others)

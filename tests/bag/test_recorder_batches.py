@@ -20,10 +20,10 @@ def _batch(k0: int, n: int = 16) -> bytes:
 
 
 @pytest.mark.parametrize("mode, k0, expected", [
-    ("realtime", 192, r"/agent_3/batch: rounds 192\.\.207 after round -1 \(rounds 0\.\.191 were "
-                      r"lost: the recorder fell further behind than its queue holds, the machine "
-                      r"cannot take Delta = 1 ms with this many processes \(try a larger Delta "
-                      r"or --group\)\)$"),
+    ("realtime", 192, r"/agent_3/batch: rounds 192\.\.207 after round -1 \(rounds 0\.\.191 never "
+                      r"arrived: nothing paces a real-time run, and this machine cannot take "
+                      r"Delta = 1 ms with this many processes \(try a larger Delta or "
+                      r"--group\)\)$"),
     ("sync", 192, r"rounds 192\.\.207 after round -1 \(a batch was lost or repeated\)$"),
     ("realtime", -16, r"rounds -16\.\.-1 after round -1 \(a batch was lost or repeated\)$"),
 ])

@@ -150,3 +150,26 @@ def test_profile_asks_for_large_receive_buffers_and_a_short_heartbeat() -> None:
             assert f"<receiveBufferSize>{4 * 1024 * 1024}</receiveBufferSize>" in text
             assert f"<heartbeatPeriod>\n          <sec>0</sec>\n          " \
                    f"<nanosec>{period_ms * 1_000_000}</nanosec>" in text, text
+
+
+@pytest.mark.parametrize("choice, mode, discovery, whole_run, expected", [
+    ("auto", "realtime", "localhost", True, "default"),    # real time on this host: SHM + UDP
+    ("auto", "sync", "localhost", True, "udp"),
+    ("auto", "realtime", "subnet", True, "udp"),            # across hosts
+    ("auto", "realtime", "localhost", False, "udp"),        # --only: part of a multi-host run
+    ("udp", "realtime", "localhost", True, "udp"),
+    ("default", "sync", "subnet", False, "default"),
+])
+def test_the_run_transport_is_shared_memory_only_for_realtime_runs_on_this_host(
+        choice, mode, discovery, whole_run, expected):
+    from netmrac.launch.fastdds import run_transport
+
+    assert run_transport(choice, mode, discovery, whole_run) == expected
+
+
+def test_a_bad_launch_transport_is_one_line(tmp_path: Path) -> None:
+    from netmrac.base.errors import ConfigError
+    from netmrac.launch.run import LaunchOptions, check_options
+
+    with pytest.raises(ConfigError, match=r"--transport: is 'shm'.*auto \| udp \| default"):
+        check_options(LaunchOptions(out=tmp_path / "runs", transport="shm"))

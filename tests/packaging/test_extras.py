@@ -80,8 +80,9 @@ def test_every_provider_is_a_requirement_of_its_extra() -> None:
     groups |= {extra: requirement_names(reqs)
                for extra, reqs in project["optional-dependencies"].items()}
     for module, (distribution, extra) in PROVIDERS.items():
-        if extra is None:            # optional, in no extra
-            assert not any(distribution.lower() in g for g in groups.values()), module
+        if extra is None:            # optional, in no extra a user installs ([test] may test it)
+            assert not any(distribution.lower() in g for name, g in groups.items()
+                           if name != "test"), module
             continue
         assert extra in groups, f"{module}: no extra [{extra}] in pyproject.toml"
         assert distribution.lower() in groups[extra], \

@@ -3,6 +3,7 @@ diverging run, a node that hangs at start-up. Each ends non-zero, names the culp
 rest and leaves a readable bag of everything recorded up to the fault."""
 from __future__ import annotations
 
+import os
 import re
 import signal
 import time
@@ -42,7 +43,6 @@ def _kill_mid_run(tmp_path, needle: str, name: str):
     with Launcher(path, "--out", str(tmp_path / "runs"), "--timeout", "20") as run:
         run.wait_for(r"progress: round [1-9]\d*/")          # time is running
         victim = node_pid(run.proc.pid, needle)
-        import os
         os.kill(victim, signal.SIGKILL)
         run.wait_for(rf"error: {name} failed \(exit code -9\): killed by SIGKILL",
                      timeout=HANG_GUARD_S)
@@ -89,6 +89,28 @@ def test_agent_killed_mid_run(tmp_path):
     _same_as_simulation(scenario, traj, k)
     assert _contiguous_topics(run.trajectory.meta["bag"], scenario)["/agent_2/state"] == k
     assert "bag:" in out           # the summary of what was recorded is printed
+
+
+def test_a_realtime_run_on_shared_memory_leaves_dev_shm_clean_after_a_kill(tmp_path):
+    """A realtime run on this host uses Fast DDS's shared memory (transport auto); a SIGKILLed
+    agent cannot remove its segments, the launcher does: nothing new is left in /dev/shm."""
+    from pathlib import Path
+
+    shm = Path("/dev/shm")
+    before = {p.name for p in shm.iterdir()}
+    path = write_case(tmp_path, "star", 3, duration=60.0)
+    with Launcher(path, "--mode", "realtime", "--out", str(tmp_path / "runs")) as run:
+        run.wait_for(r"\(realtime, 3 agents in 3 processes, shared memory \+ UDP\)")
+        run.wait_for(r"READY leader")
+        time.sleep(1.0)
+        during = {p.name for p in shm.iterdir()} - before
+        assert any(name.startswith("fastrtps_") for name in during), sorted(during)
+        os.kill(node_pid(run.proc.pid, "--agents 2 "), signal.SIGKILL)
+        run.wait_for(r"error: agent_2 failed \(exit code -9\): killed by SIGKILL",
+                     timeout=HANG_GUARD_S)
+        assert run.wait(timeout=90) == 1, run.text
+    left = {p.name for p in shm.iterdir()} - before
+    assert not {name for name in left if name in during}, sorted(left & during)
 
 
 def test_leader_killed_mid_run(tmp_path):
