@@ -148,7 +148,7 @@ def _bad_input_group(item) -> tuple:
 
 
 SAMPLED_FAMILIES = {
-    # the corpus: every 5th case of each (manifest, command) group, about 85 of 373
+    # the corpus: every 5th case of each (manifest, command) group, 107 of 433
     "tests/bad_inputs/test_bad_inputs.py::test_bad_input_is_one_line_and_exit_2":
         (_bad_input_group, ("every", 5)),
     # CASES' first three cover every topology, every tuner and both error forms
