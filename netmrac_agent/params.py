@@ -26,11 +26,11 @@ from typing import Any, Mapping
 
 from netmrac.base.errors import ConfigError
 from netmrac.model.defaults import (DEFAULT_TIMEOUT, DEFAULT_WINDOW, ERROR_FORMS, FILTER_INPUTS,
-                                    MAX_DT, MAX_GAIN, MAX_ROUNDS, MAX_SIGNAL, MAX_TIMEOUT,
+                                    MAX_GAIN, MAX_SIGNAL, MAX_TIMEOUT,
                                     MAX_WINDOW, MODES)
 from netmrac.model.impairments import Impairments
 from netmrac.graph.graph import MAX_AGENTS
-from netmrac.model.params import Param, ParamReader
+from netmrac.model.params import Param, ParamReader, shared_parameters
 from netmrac.model.scenario import AgentSpec, parse_impairments
 from netmrac.model.validate import (check_timeout, check_window,
                                     TimedConfig, Timing, check_bool, check_filter_order,
@@ -141,7 +141,6 @@ def without_empty_lists(params: dict) -> dict:
 PARAMETERS: dict[str, Param] = {
     "agent_id": Param("this agent's id i (the node is agent_<i>)", 1, MAX_AGENTS),
     "m": Param("number of agents in the graph", 1, MAX_AGENTS),
-    "mode": Param("sync (lockstep rounds) | realtime (wall-clock timer at 1/delta)"),
     "in_neighbours": Param("ids j of the agents this one hears (w_ij > 0, Eq. 3)",
                            optional=True),
     "in_weights": Param("w_ij of each in-neighbour, in in_neighbours order (Eq. 3)",
@@ -171,10 +170,7 @@ PARAMETERS: dict[str, Param] = {
     "adaptation.error": Param("local (g_i = e_i) | laplacian (g_i = (L_m' e)_i)"),
     "adaptation.bias": Param("true: a constant 1 in the regressor (one more gain)"),
     "initial.theta": Param("theta_i(0): 2n values (2n + 1 with adaptation.bias)"),
-    "timing.dt": Param("RK4 step in s, > 0", 0.0, MAX_DT, low_open=True),
-    "timing.delta": Param("communication period Delta in s, a multiple of timing.dt", 0.0,
-                          low_open=True),
-    "timing.rounds": Param("rounds K of the run (T = K delta)", 1, MAX_ROUNDS),
+    **shared_parameters(),    # mode, timing.dt, timing.delta, timing.rounds
     "sync.window": Param("rounds the leader may run ahead of the recorder; sets the topics' "
                          "queue depth", 1, MAX_WINDOW),
     "sync.timeout": Param("s a sync agent waits for an input before failing the run, > 0",

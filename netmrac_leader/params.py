@@ -17,10 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-from netmrac.model.defaults import (DEFAULT_TIMEOUT, DEFAULT_WINDOW, MAX_DT, MAX_ROUNDS,
+from netmrac.model.defaults import (DEFAULT_TIMEOUT, DEFAULT_WINDOW,
                                     MAX_SIGNAL, MAX_TIMEOUT, MAX_WINDOW, MODES)
 from netmrac.graph.graph import MAX_AGENTS
-from netmrac.model.params import Param, ParamReader
+from netmrac.model.params import Param, ParamReader, shared_parameters
 from netmrac.model.reference import Reference
 from netmrac.model.transfer import TransferFunction
 from netmrac.model.validate import (NODE_NAME, check_timeout, check_window,
@@ -89,7 +89,6 @@ def leader_parameters(scenario, ready_nodes: list[str], *, mode: str = "sync",
 
 
 PARAMETERS: dict[str, Param] = {
-    "mode": Param("sync (lockstep rounds) | realtime (wall-clock timer at 1/delta)"),
     "ready_nodes": Param("nodes that must announce themselves on /netmrac/ready before "
                          "time starts"),
     "leader.num": Param("numerator of the leader model W_l(s), highest power first (Eq. 2)"),
@@ -103,10 +102,7 @@ PARAMETERS: dict[str, Param] = {
     "reference.amplitudes": Param("amplitudes of the sines components"),
     "reference.frequencies_hz": Param("frequencies in Hz of the sine(s) components"),
     "reference.phases": Param("phases in rad of the sine(s) components"),
-    "timing.dt": Param("RK4 step in s, > 0", 0.0, MAX_DT, low_open=True),
-    "timing.delta": Param("communication period Delta in s, a multiple of timing.dt", 0.0,
-                          low_open=True),
-    "timing.rounds": Param("rounds K of the run (T = K delta)", 1, MAX_ROUNDS),
+    **shared_parameters(),    # mode, timing.dt, timing.delta, timing.rounds
     "r_subscribers": Param("subscribers the leader's r must have before time starts", 0,
                            MAX_AGENTS + 1),
     "y_subscribers": Param("subscribers the leader's y_l must have before time starts", 0,

@@ -44,6 +44,20 @@ class Param:
         return out
 
 
+def shared_parameters() -> dict[str, Param]:
+    """The parameters every stepping node (agent and leader) declares the same way: the mode and
+    the timeline. One declaration; each node's table adds them (``**shared_parameters()``)."""
+    from netmrac.model.defaults import MAX_DT, MAX_ROUNDS
+
+    return {
+        "mode": Param("sync (lockstep rounds) | realtime (wall-clock timer at 1/delta)"),
+        "timing.dt": Param("RK4 step in s, > 0", 0.0, MAX_DT, low_open=True),
+        "timing.delta": Param("communication period Delta in s, a multiple of timing.dt", 0.0,
+                              low_open=True),
+        "timing.rounds": Param("rounds K of the run (T = K delta)", 1, MAX_ROUNDS),
+    }
+
+
 class ParamReader:
     """Typed access to a node's ROS parameters; every rejection is one line naming the key.
 
