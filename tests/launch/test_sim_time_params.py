@@ -23,7 +23,7 @@ from runtime_helpers import write_case
 from netmrac.launch import child_environment, reserve_domain
 from netmrac.launch.params_files import recorder_parameters, write_params_files
 from netmrac.model.scenario import load_scenario
-from netmrac.model.defaults import MAX_WINDOW
+from netmrac.model.defaults import MAX_GAIN, MAX_WINDOW
 
 pytestmark = [pytest.mark.ros, pytest.mark.system]
 
@@ -136,7 +136,7 @@ def test_descriptors_read_back_through_the_describe_parameters_service(tmp_path)
     got = json.loads(client.stdout.strip().splitlines()[-1])
     for name in names:
         assert got[name]["read_only"] is True and got[name]["description"], got[name]
-    assert got["tuner.gamma"]["float_range"] == [[0.0, sys.float_info.max]]
+    assert got["tuner.gamma"]["float_range"] == [[0.0, MAX_GAIN]]      # the table's bounds
     assert got["leader_weight"]["float_range"] == [[0.0, 1.0]]
     assert got["sync.window"]["int_range"] == [[1, MAX_WINDOW]]       # the validator's bounds
     assert got["plant.den"]["float_range"] == got["mode"]["int_range"] == []

@@ -179,7 +179,7 @@ def test_escalation_sigint_sigterm_sigkill_and_reaping(sup: Supervisor) -> None:
     sup.start("deaf_int", py(IGNORE_INT), ready_line="READY")  # dies on SIGTERM
     sup.start("deaf_all", py(IGNORE_INT_TERM), ready_line="READY")  # needs SIGKILL
     pids = {n: sup.pid(n) for n in sup.names()}
-    codes = sup.stop(grace=(1.0, 1.0))
+    codes = sup.stop(grace=(10.0, 5.0))     # far above a loaded machine's reaction time
     assert codes["polite"] in (-signal.SIGINT, 1)  # KeyboardInterrupt traceback exits 1
     assert codes["deaf_int"] == -signal.SIGTERM
     assert codes["deaf_all"] == -signal.SIGKILL

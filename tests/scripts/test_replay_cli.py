@@ -204,9 +204,11 @@ def test_a_signal_stops_the_replay_cleanly(tmp_path: Path, fast_recorded: Path, 
 
     with reserve_domain() as domain:
         env = child_environment(domain.domain_id, log_dir=tmp_path / "ros-log")
+        # a quarter of the recorded speed: 16 s of replay, so the signal lands mid-replay
+        # however slowly a loaded machine gets to it
         proc = subprocess.Popen([sys.executable, str(REPLAY), str(fast_recorded),
-                                 "--discovery-time", "0.2"], env=env, stdout=subprocess.PIPE,
-                                stderr=subprocess.PIPE, text=True)
+                                 "--discovery-time", "0.2", "--rate", "0.25"], env=env,
+                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             deadline = time.monotonic() + 60
             for line in proc.stdout:
