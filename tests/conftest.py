@@ -2,11 +2,19 @@
 from __future__ import annotations
 
 import os
+import signal
 import time
 from pathlib import Path
 
 import pytest
 import yaml
+
+# A suite started as a background job (`nohup make test &`, some CI runners) inherits SIGINT
+# ignored, and so would every process a test starts: the tests of Ctrl-C behaviour would then
+# test nothing. Each pytest process (xdist workers too) takes SIGINT back, so the processes it
+# starts get the default disposition, as under an interactive shell.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIG = ROOT / "netmrac" / "data"
