@@ -38,9 +38,10 @@ def run_transport(choice: str, mode: str, discovery: str, whole_run: bool) -> Tr
     (``"default"``) when the run is real time and every node is on this host (localhost
     discovery, ``whole_run``: no ``--only``), else UDP only.
 
-    Measured at m = 13 with a process per agent (docs/performance.md): in real time shared
-    memory about halved the missed deadlines at Delta = 10 ms; in sync mode it saved no CPU per
-    round. Across hosts or network namespaces shared memory would bypass the links.
+    Measured at m = 13 with a process per agent (docs/performance.md): in real time at
+    Delta = 5 ms shared memory missed fewer deadlines in 4 of 5 interleaved pairs (median 11 %
+    against 20 %), at 10 ms the two were level; in sync mode it saved no CPU per round. Across
+    hosts or network namespaces shared memory would bypass the links.
     """
     if choice != "auto":
         return choice       # type: ignore[return-value]
