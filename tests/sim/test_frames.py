@@ -34,7 +34,7 @@ def test_csv_has_every_signal_at_full_precision(tmp_path, ht1):
 def test_pandas_frame_matches_the_csv(ht1):
     pd = pytest.importorskip("pandas")
     frame = ht1.to_pandas()
-    again = pd.read_csv(io.StringIO(ht1.to_csv()))
+    again = pd.read_csv(io.StringIO(ht1.to_csv()), float_precision="round_trip")   # exact
     assert list(frame.columns) == list(again.columns)
     np.testing.assert_array_equal(frame.to_numpy(), again.to_numpy())
     assert frame.attrs["scenario"] == "default" and frame.attrs["m"] == 5
