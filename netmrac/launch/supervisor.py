@@ -390,16 +390,8 @@ class Supervisor:
 
     def _emit(self, child: _Child, line: str, *, ready: bool = False,
               alive: bool = False, done: bool = False) -> None:
-        """Record one line of ``child``: memory (readiness, its end), log file, prefixed echo."""
-        with self._cond:
-            child.lines.append(line)
-            if ready:
-                child.ready = True
-            if ready or alive:
-                child.alive = True
-            if done and child.done_at is None:
-                child.done_at = time.monotonic()
-            self._cond.notify_all()
+        """Record one line of ``child``: log file, prefixed echo, then memory (readiness, its
+        end), so that whoever waits for a line finds it already logged and echoed."""
         if child.log is not None:
             try:
                 child.log.write(line + "\n")
@@ -413,6 +405,15 @@ class Supervisor:
                     out.flush()
                 except (OSError, ValueError, AttributeError):
                     pass  # launcher stdout gone; keep draining the pipe
+        with self._cond:
+            child.lines.append(line)
+            if ready:
+                child.ready = True
+            if ready or alive:
+                child.alive = True
+            if done and child.done_at is None:
+                child.done_at = time.monotonic()
+            self._cond.notify_all()
 
     def _not_ready_reason(self, child: _Child) -> str:
         if child.eof and child.exited():
