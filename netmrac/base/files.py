@@ -341,11 +341,30 @@ def make_dir(path: str | os.PathLike[str], *, user_named: bool = False,
     return Path(name)
 
 
+def _temporary_name(target: str) -> str:
+    """A fresh hidden name beside ``target`` for a file or link to be renamed onto it."""
+    folder, base = os.path.split(os.path.abspath(target))
+    return os.path.join(folder, f".{base[:80]}.{secrets.token_hex(6)}.tmp")
+
+
+def _rename_into_place(tmp: str, name: str) -> None:
+    """``os.replace(tmp, name)``; if that fails the temporary is removed and the error raised."""
+    try:
+        os.replace(tmp, name)
+    except BaseException:
+        _discard(tmp)
+        raise
+
+
+def _discard(tmp: str) -> None:
+    with contextlib.suppress(OSError):
+        os.unlink(tmp)
+
+
 def _new_temporary(target: str) -> tuple[int, str]:
     """A descriptor on a new, empty file beside ``target`` (created with O_EXCL|O_NOFOLLOW)."""
-    folder, base = os.path.split(os.path.abspath(target))
     for _ in range(64):
-        tmp = os.path.join(folder, f".{base[:80]}.{secrets.token_hex(6)}.tmp")
+        tmp = _temporary_name(target)
         try:
             return os.open(tmp, _CREATE, 0o666), tmp
         except FileExistsError:
@@ -374,11 +393,10 @@ def write_with(path: str | os.PathLike[str], fill: Callable[[BinaryIO], None], *
         try:
             with os.fdopen(fd, "wb") as fh:
                 fill(fh)
-            os.replace(tmp, name)
         except BaseException:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
+            _discard(tmp)
             raise
+        _rename_into_place(tmp, name)
     except OSError as exc:
         if option is None:
             raise
@@ -395,16 +413,10 @@ def point_link(link: str | os.PathLike[str], target: str, *, option: str) -> Pat
     name = _check_name(link, "output")
     if os.path.isdir(name) and not os.path.islink(name):
         return None
-    folder, base = os.path.split(os.path.abspath(name))
-    tmp = os.path.join(folder, f".{base[:80]}.{secrets.token_hex(6)}.tmp")
     try:
+        tmp = _temporary_name(name)
         os.symlink(target, tmp)
-        try:
-            os.replace(tmp, name)
-        except BaseException:
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
-            raise
+        _rename_into_place(tmp, name)
     except OSError as exc:
         raise ConfigError(option, "", f"cannot make the link {quote(name, 160)}: "
                           f"{exc.strerror or type(exc).__name__}", "a writable folder") from None
@@ -468,11 +480,9 @@ def open_output(path: str | os.PathLike[str], *, append: bool = False) -> TextIO
     if not append:
         fd, tmp = _new_temporary(name)
         try:
-            os.replace(tmp, name)
+            _rename_into_place(tmp, name)
         except BaseException:
             os.close(fd)
-            with contextlib.suppress(OSError):
-                os.unlink(tmp)
             raise
     else:
         try:
