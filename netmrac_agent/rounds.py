@@ -75,15 +75,25 @@ class RoundCore(Protocol):
         """The first member whose state is non-finite or huge, else None."""
 
 
+CORE_VARIABLE = "NETMRAC_CORE"
+"""Environment variable choosing an agent process's core: ``straight`` (unset or empty: the
+generated straight-line round) or ``numpy`` (the simulation's AgentSet)."""
+CORES = ("straight", "numpy")
+
+
 def make_core(configs: Sequence) -> RoundCore:
     """The core of the agents ``configs``: the straight-line round, or the numpy form for a
     set too large to generate (or with ``NETMRAC_CORE=numpy``)."""
     import os
 
     from netmrac.agent.group import GroupCore
+    from netmrac.base.errors import quote
 
+    choice = os.environ.get(CORE_VARIABLE, "") or "straight"
+    if choice not in CORES:
+        raise ConfigError(CORE_VARIABLE, "", f"is {quote(choice)}", " | ".join(CORES))
     states = sum(_state_count(c) for c in configs)
-    if os.environ.get("NETMRAC_CORE") == "numpy" or states > MAX_STRAIGHT_LINE_STATES:
+    if choice == "numpy" or states > MAX_STRAIGHT_LINE_STATES:
         return GroupCore(configs)
     return StraightLineCore(configs)
 

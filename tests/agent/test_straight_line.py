@@ -22,6 +22,7 @@ from netmrac.agent.group import GroupCore
 from netmrac.agent.params import agent_configs
 from netmrac.agent.rounds import make_core
 from netmrac.agent.straight_line import StraightLineCore
+from netmrac.base.errors import ConfigError
 
 TOLERANCE = 1e-13
 
@@ -151,6 +152,12 @@ def test_the_node_core_is_the_straight_line_round_unless_asked(monkeypatch):
     assert isinstance(make_core(configs), StraightLineCore)
     monkeypatch.setenv("NETMRAC_CORE", "numpy")
     assert isinstance(make_core(configs), GroupCore)
+    monkeypatch.setenv("NETMRAC_CORE", "straight")
+    assert isinstance(make_core(configs), StraightLineCore)
+    monkeypatch.setenv("NETMRAC_CORE", "Numpy")         # not quietly the straight line
+    with pytest.raises(ConfigError,
+                       match=r"NETMRAC_CORE: is 'Numpy' \(allowed: straight \| numpy\)"):
+        make_core(configs)
 
 
 def test_the_generated_source_has_no_numpy_and_names_its_agents():
